@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(afford VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(AFFORD_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+option(AFFORD_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(AFFORD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(AFFORD_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+  if(AFFORD_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+if(AFFORD_SANITIZE)
+  add_compile_options(-fsanitize=${AFFORD_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${AFFORD_SANITIZE})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+
+# Paths the programs and tests use to find shipped data (robots, hierarchy, scenes)
+# and the shared real-sensor data next to the checkout (../shared/data).
+set(AFFORD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+get_filename_component(AFFORD_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+include(cmake/AffordTargets.cmake)
+
+if(AFFORD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+if(AFFORD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# One folder per pipeline stage; data flows one way through them:
+# core -> belief -> geometry -> sampling -> hierarchy -> io
+#   -> perception (clouds to primitives), fusion (observations) -> selection -> memory
+#   -> evaluation (synthetic and labelled-data experiments) -> apps
+add_subdirectory(src/core)
+add_subdirectory(src/belief)
+add_subdirectory(src/geometry)
+add_subdirectory(src/sampling)
+add_subdirectory(src/hierarchy)
+add_subdirectory(src/io)
+add_subdirectory(src/fusion)
+add_subdirectory(src/selection)
+add_subdirectory(src/evaluation)
+add_subdirectory(src/memory)
+add_subdirectory(src/perception)
+add_subdirectory(apps/afford)
+add_subdirectory(examples)

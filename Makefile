@@ -1,0 +1,30 @@
+# afford — top-level convenience targets. Every target installs what is missing first.
+BUILD_DIR ?= build
+PRESET    ?= release
+JOBS      ?= $(shell nproc)
+AFFORD    := $(BUILD_DIR)/apps/afford/afford
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+configure: deps
+	@cmake --preset $(PRESET) > /dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@scripts/demo $(AFFORD)
+
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+bench: build
+	@scripts/bench $(BUILD_DIR)
+
+clean:
+	rm -rf $(BUILD_DIR)

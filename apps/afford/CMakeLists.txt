@@ -1,0 +1,15 @@
+add_executable(afford
+  main.cc
+  cli.cc
+  cmd_evaluate.cc
+  cmd_bench_hierarchy.cc
+  cmd_detect.cc
+  cmd_eval_segmentation.cc
+  cmd_bench_perception.cc
+  cmd_eval_synthetic.cc
+  cmd_memory.cc
+  cmd_validate_next.cc
+)
+target_link_libraries(afford PRIVATE afford::io afford::hierarchy afford::perception
+                      afford::fusion afford::memory afford::selection afford::evaluation)
+target_include_directories(afford PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

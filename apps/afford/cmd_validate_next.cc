@@ -1,0 +1,7 @@
+// Placeholder until this subcommand lands; replaced by its issue's work.
+#include "cli.h"
+#include "commands.h"
+
+namespace afford::cmd {
+int ValidateNext(int, char**) { return cli::Fail("this subcommand is not built yet"); }
+}  // namespace afford::cmd

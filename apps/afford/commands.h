@@ -1,0 +1,16 @@
+// commands.h — the subcommands of the `afford` binary. Each lives in its own
+// cmd_*.cc file and receives argv with argv[0] = the subcommand name.
+#pragma once
+
+namespace afford::cmd {
+
+int Evaluate(int argc, char** argv);          // afford evaluate        (cmd_evaluate.cc)
+int Detect(int argc, char** argv);            // afford detect          (cmd_detect.cc)
+int EvalSegmentation(int argc, char** argv);  // afford eval segmentation (cmd_eval_segmentation.cc)
+int EvalSynthetic(int argc, char** argv);     // afford eval synthetic  (cmd_eval_synthetic.cc)
+int Memory(int argc, char** argv);            // afford memory ...      (cmd_memory.cc)
+int ValidateNext(int argc, char** argv);      // afford validate-next   (cmd_validate_next.cc)
+int BenchPerception(int argc, char** argv);   // afford bench perception (cmd_bench_perception.cc)
+int BenchHierarchy(int argc, char** argv);    // afford bench hierarchy (cmd_bench_hierarchy.cc)
+
+}  // namespace afford::cmd

@@ -1,0 +1,76 @@
+// afford — whole-body affordances from depth data. One binary, subcommands.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* sub;  // second word (eval, bench, memory families) or nullptr
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+constexpr Command kCommands[] = {
+    {"detect", nullptr, afford::cmd::Detect,
+     "point clouds -> primitives -> affordances, end to end"},
+    {"evaluate", nullptr, afford::cmd::Evaluate,
+     "evaluate the affordance hierarchy on primitives given as JSON"},
+    {"eval", "segmentation", afford::cmd::EvalSegmentation,
+     "score segmentation and primitives on labelled clouds"},
+    {"eval", "synthetic", afford::cmd::EvalSynthetic,
+     "the synthetic evidence-fusion experiments of thesis 7.1"},
+    {"memory", nullptr, afford::cmd::Memory,
+     "inspect the observation memory (list, show, export, import, rebuild)"},
+    {"validate-next", nullptr, afford::cmd::ValidateNext,
+     "choose the next pose to validate, and say why"},
+    {"bench", "perception", afford::cmd::BenchPerception,
+     "per-stage perception timings against a PCL baseline"},
+    {"bench", "hierarchy", afford::cmd::BenchHierarchy,
+     "throughput of the affordance hierarchy evaluation"},
+};
+
+void PrintHelp() {
+  std::puts("usage: afford COMMAND [ARGS...]   (afford COMMAND --help for details)\n");
+  std::puts("afford computes, for every surface and object in a scene, where a humanoid's");
+  std::puts("hands or feet can support, lean, hold, lift, push, pull or turn.\n");
+  std::puts("commands:");
+  for (const auto& c : kCommands) {
+    std::string n = c.name;
+    if (c.sub) n += std::string(" ") + c.sub;
+    std::printf("  %-22s %s\n", n.c_str(), c.summary);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
+    PrintHelp();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string name = argv[1];
+  bool family = false;
+  for (const auto& c : kCommands) {
+    if (name != c.name) continue;
+    if (!c.sub) return c.run(argc - 1, argv + 1);
+    family = true;
+    if (argc >= 3 && std::strcmp(argv[2], c.sub) == 0) {
+      // argv[0] for the subcommand becomes "eval synthetic" etc.
+      return c.run(argc - 2, argv + 2);
+    }
+  }
+  if (family) {
+    std::fprintf(stderr, "afford: '%s' needs a subcommand:", name.c_str());
+    for (const auto& c : kCommands)
+      if (name == c.name && c.sub) std::fprintf(stderr, " %s", c.sub);
+    std::fprintf(stderr, "\n");
+    return 2;
+  }
+  std::fprintf(stderr, "afford: unknown command '%s' (see afford --help)\n", name.c_str());
+  return 2;
+}

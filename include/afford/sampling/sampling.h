@@ -1,0 +1,91 @@
+// afford/sampling/sampling.h — sampling the definition space Σ_p of
+// affordance belief functions on a primitive (thesis §4.7, SPEC §6).
+//
+// Belief is non-zero only for end-effector poses in contact with a primitive's
+// surface whose grasp direction z points into it, so only those are sampled:
+//   planes:    face poses on a grid over the polygon (z = −n; also z = +n from
+//              the back when the plane is two-sided) and edge poses along the
+//              boundary (z in the plane, pointing inwards, perpendicular to
+//              the boundary);
+//   cylinders: poses on the surface with z towards the axis;
+//   spheres:   poses on the surface with z towards the centre.
+// Each contact point carries R poses rotated about z in steps of 2π/R
+// (default 16, i.e. π/8). Pose i belongs to contact i / R, rotation i % R.
+//
+// Rotation convention: each contact has a reference axis x0 ⟂ z and
+// y0 = z × x0; rotation k has x = cos(2πk/R)·x0 + sin(2πk/R)·y0, y = z × x.
+// Reference axes: faces: the plane frame's e1 (projected ⟂ z); edges: the
+// boundary tangent; cylinders: the axis; spheres: a fixed perpendicular.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "afford/core/result.h"
+#include "afford/geometry/primitive.h"
+
+namespace afford::sampling {
+
+struct Options {
+  double step = 0.025;  // spatial step between contact points (m)
+  int rotations = 16;   // poses per contact, rotated about z (2π/rotations apart)
+  bool faces = true;    // planes: face poses
+  bool edges = true;    // planes: edge poses
+  Status Validate() const;
+};
+
+enum class ContactKind : std::uint8_t { kFace = 0, kBackFace = 1, kEdge = 2, kSurface = 3 };
+
+// Σ_p as structure of arrays. C contacts, N = C·R poses.
+struct Sampling {
+  int primitive_id = 0;
+  int rotations = 16;  // R
+
+  // Per contact (C):
+  std::vector<float> cx, cy, cz;  // contact point in W (m)
+  std::vector<float> zx, zy, zz;  // grasp direction z in W (unit)
+  std::vector<float> rx, ry, rz;  // reference axis x0 in W (unit, ⟂ z)
+  std::vector<ContactKind> kind;
+  // Planes: contact in the plane frame (m); edges: index of the boundary
+  // segment (−1 for faces). Unused for other primitives.
+  std::vector<float> u, v;
+  std::vector<std::int32_t> segment;
+  // Cylinders: axial coordinate of the contact relative to Cylinder::point.
+  std::vector<float> axial;
+
+  // Per pose (N): orientation R_WE as a unit quaternion (w, x, y, z). The
+  // position of pose i is the contact point of contact i / R.
+  std::vector<float> qw, qx, qy, qz;
+
+  std::size_t contacts() const { return cx.size(); }
+  std::size_t size() const { return cx.size() * static_cast<std::size_t>(rotations); }
+  std::size_t contact_of(std::size_t pose) const { return pose / static_cast<std::size_t>(rotations); }
+  int rotation_of(std::size_t pose) const { return static_cast<int>(pose % static_cast<std::size_t>(rotations)); }
+
+  // X_WE of pose i (for output and tests; not for hot loops).
+  Eigen::Isometry3d Pose(std::size_t i) const;
+  Eigen::Vector3d Position(std::size_t i) const;
+  // y axis of pose i in W.
+  Eigen::Vector3d AxisY(std::size_t i) const;
+};
+
+// Samples primitive p. Never fails on a valid primitive (MakePrimitive
+// validated it); returns an error only for invalid options.
+Result<Sampling> Sample(const geometry::Primitive& p, const Options& options = {});
+
+// Grasp-volume extents (geometry/properties.h) for every pose of a sampling,
+// for forehand length β_F; outputs are (N) arrays. Equivalent to calling
+// geometry::ExtentsAt on each pose, but computed per contact: planes need 8
+// chords per face contact (directions repeat every π) and one chord per depth
+// slice per edge contact; cylinders and spheres are closed form.
+struct ExtentFields {
+  std::vector<float> vxs, vxa, vys, vya;  // (N) each, metres
+};
+void ComputeExtents(const geometry::Primitive& p, const Sampling& s, double beta_F,
+                    ExtentFields* out);
+// Same, for the contacts [c_begin, c_end) only, writing poses
+// [c_begin·R, c_end·R) of pre-sized outputs.
+void ComputeExtentsRange(const geometry::Primitive& p, const Sampling& s, double beta_F,
+                         std::size_t c_begin, std::size_t c_end, ExtentFields* out);
+
+}  // namespace afford::sampling

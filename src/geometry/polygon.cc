@@ -1,0 +1,170 @@
+#include "geometry/polygon.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace afford::geometry::polygon {
+
+double SignedArea(const std::vector<Vec2>& p) {
+  double a = 0;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& u = p[i];
+    const Vec2& v = p[(i + 1) % n];
+    a += u.x() * v.y() - v.x() * u.y();
+  }
+  return 0.5 * a;
+}
+
+double Perimeter(const std::vector<Vec2>& p) {
+  double s = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) s += (p[(i + 1) % p.size()] - p[i]).norm();
+  return s;
+}
+
+void RemoveDuplicates(std::vector<Vec2>* p, double tol) {
+  std::vector<Vec2> out;
+  out.reserve(p->size());
+  for (const auto& v : *p)
+    if (out.empty() || (v - out.back()).norm() > tol) out.push_back(v);
+  while (out.size() > 1 && (out.front() - out.back()).norm() <= tol) out.pop_back();
+  *p = std::move(out);
+}
+
+namespace {
+double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+bool SegmentsIntersect(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
+  const double d1 = Cross(q2 - q1, p1 - q1), d2 = Cross(q2 - q1, p2 - q1);
+  const double d3 = Cross(p2 - p1, q1 - p1), d4 = Cross(p2 - p1, q2 - p1);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  return false;  // touching/collinear cases are tolerated
+}
+}  // namespace
+
+bool IsSimple(const std::vector<Vec2>& p) {
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = p[i];
+    const Vec2& b = p[(i + 1) % n];
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      if (SegmentsIntersect(a, b, p[j], p[(j + 1) % n])) return false;
+    }
+  }
+  return true;
+}
+
+std::vector<Vec2> ConvexHull(std::vector<Vec2> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (pts.size() < 3) return pts;
+  std::vector<Vec2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && Cross(h[k - 1] - h[k - 2], pts[i] - h[k - 2]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && Cross(h[k - 1] - h[k - 2], pts[i - 1] - h[k - 2]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+Rectangle MinAreaRectangle(const std::vector<Vec2>& p) {
+  const std::vector<Vec2> hull = ConvexHull(p);
+  Rectangle best;
+  double best_area = std::numeric_limits<double>::infinity();
+  const std::size_t n = hull.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec2 e = hull[(i + 1) % n] - hull[i];
+    const double len = e.norm();
+    if (len < 1e-12) continue;
+    e /= len;
+    const Vec2 f(-e.y(), e.x());
+    double a0 = 1e300, a1 = -1e300, b0 = 1e300, b1 = -1e300;
+    for (const auto& v : hull) {
+      const double a = v.dot(e), b = v.dot(f);
+      a0 = std::min(a0, a); a1 = std::max(a1, a);
+      b0 = std::min(b0, b); b1 = std::max(b1, b);
+    }
+    const double area = (a1 - a0) * (b1 - b0);
+    if (area < best_area - 1e-12) {
+      best_area = area;
+      const Vec2 c = 0.5 * (a0 + a1) * e + 0.5 * (b0 + b1) * f;
+      if (a1 - a0 >= b1 - b0) {
+        best = {c, e, a1 - a0, b1 - b0};
+      } else {
+        best = {c, f, b1 - b0, a1 - a0};
+      }
+    }
+  }
+  // Canonical direction: first non-zero coordinate positive.
+  if (best.axis.x() < -1e-12 || (std::abs(best.axis.x()) <= 1e-12 && best.axis.y() < 0))
+    best.axis = -best.axis;
+  return best;
+}
+
+bool Contains(const std::vector<Vec2>& p, const Vec2& q) {
+  bool in = false;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = p[i];
+    const Vec2& b = p[j];
+    if ((a.y() > q.y()) != (b.y() > q.y())) {
+      const double x = (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x();
+      if (q.x() < x) in = !in;
+    }
+  }
+  return in;
+}
+
+void Chord(const std::vector<Vec2>& p, const Vec2& q, const Vec2& dir, double* plus, double* minus) {
+  double sp = std::numeric_limits<double>::infinity(), sm = sp;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = p[i] - q;
+    const Vec2 b = p[(i + 1) % n] - q;
+    const Vec2 e = b - a;
+    const double den = Cross(dir, e);
+    if (std::abs(den) < 1e-15) continue;
+    // q + s·dir = a + t·e  →  s = cross(a, e)/cross(dir, e), t = cross(a, dir)/cross(dir, e)
+    // Same slack as ChordSoA: a ray touching a vertex stops there.
+    const double t = Cross(a, dir) / den;
+    if (t < -1e-5 || t > 1 + 1e-5) continue;
+    const double s = Cross(a, e) / den;
+    if (s >= 0) sp = std::min(sp, s);
+    if (s <= 0) sm = std::min(sm, -s);
+  }
+  *plus = sp;
+  *minus = sm;
+}
+
+void ChordSoA(const float* x, const float* y, int n, float qx, float qy, float dx, float dy,
+              float* plus, float* minus) {
+  float sp = std::numeric_limits<float>::infinity(), sm = sp;
+  for (int i = 0; i < n; ++i) {
+    const float ax = x[i] - qx, ay = y[i] - qy;
+    const float ex = x[i + 1] - x[i], ey = y[i + 1] - y[i];
+    const float den = dx * ey - dy * ex;
+    const float tn = ax * dy - ay * dx;   // t·den
+    const float sn = ax * ey - ay * ex;   // s·den
+    // t ∈ [0, 1]  ⇔  tn/den ∈ [0, 1]; a small slack so that a ray through a
+    // vertex hits at least one of its two edges despite rounding.
+    const float slack = 1e-5f * std::fabs(den);
+    const bool hit = den != 0.0f && (den > 0 ? (tn >= -slack && tn <= den + slack)
+                                             : (tn <= slack && tn >= den - slack));
+    const float s = hit ? sn / den : 0.0f;
+    if (hit && s >= 0) sp = std::min(sp, s);
+    if (hit && s <= 0) sm = std::min(sm, -s);
+  }
+  *plus = sp;
+  *minus = sm;
+}
+
+}  // namespace afford::geometry::polygon

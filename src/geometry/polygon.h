@@ -1,0 +1,41 @@
+// polygon.h (internal) — 2-D polygon helpers shared by primitives, sampling
+// and the grasp-volume extents.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace afford::geometry::polygon {
+
+using Vec2 = Eigen::Vector2d;
+
+double SignedArea(const std::vector<Vec2>& p);  // > 0 for counter-clockwise
+double Perimeter(const std::vector<Vec2>& p);
+// Removes consecutive (and closing) duplicate vertices closer than tol.
+void RemoveDuplicates(std::vector<Vec2>* p, double tol);
+// True if no two non-adjacent edges intersect. O(n²).
+bool IsSimple(const std::vector<Vec2>& p);
+std::vector<Vec2> ConvexHull(std::vector<Vec2> pts);  // counter-clockwise
+
+struct Rectangle {
+  Vec2 center;          // in the polygon's coordinates
+  Vec2 axis;            // unit direction of the long side
+  double length = 0;    // long side
+  double width = 0;     // short side
+};
+Rectangle MinAreaRectangle(const std::vector<Vec2>& p);
+
+// Even-odd point-in-polygon test.
+bool Contains(const std::vector<Vec2>& p, const Vec2& q);
+
+// Distances from q (inside) to the boundary along +dir and −dir (dir need not
+// be unit; results are in units of |dir|⁻¹·length, i.e. parameters s with
+// q + s·dir on the boundary). Infinity if there is no crossing.
+void Chord(const std::vector<Vec2>& p, const Vec2& q, const Vec2& dir, double* plus, double* minus);
+
+// Same on structure-of-arrays edges: edge k from (x[k], y[k]) to (x[k+1], y[k+1]),
+// arrays of n+1 entries (closed). Float version for the sampling hot path.
+void ChordSoA(const float* x, const float* y, int n, float qx, float qy, float dx, float dy,
+              float* plus, float* minus);
+
+}  // namespace afford::geometry::polygon

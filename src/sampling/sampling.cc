@@ -1,0 +1,212 @@
+#include "afford/sampling/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "geometry/polygon.h"
+
+namespace afford::sampling {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+namespace {
+constexpr double kMaxPosesPerPrimitive = 2.0e8;  // ~11 GB of fields: refuse beyond
+
+Vec3 AnyPerpendicular(const Vec3& a) {
+  const Vec3 ref = std::abs(a.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
+  return a.cross(ref).normalized();
+}
+}  // namespace
+
+Status Options::Validate() const {
+  if (!std::isfinite(step) || step < 0.001 || step > 10)
+    return Fail("sampling step: expected a length in [0.001, 10] m, got ", step);
+  if (rotations < 1 || rotations > 360)
+    return Fail("sampling rotations: expected 1..360, got ", rotations);
+  if (!faces && !edges) return Fail("sampling: faces and edges both disabled");
+  return {};
+}
+
+Eigen::Isometry3d Sampling::Pose(std::size_t i) const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(qw[i], qx[i], qy[i], qz[i]).normalized().toRotationMatrix();
+  X.translation() = Position(i);
+  return X;
+}
+
+Eigen::Vector3d Sampling::Position(std::size_t i) const {
+  const std::size_t c = contact_of(i);
+  return {cx[c], cy[c], cz[c]};
+}
+
+Eigen::Vector3d Sampling::AxisY(std::size_t i) const {
+  return Eigen::Quaterniond(qw[i], qx[i], qy[i], qz[i]).normalized().toRotationMatrix().col(1);
+}
+
+namespace {
+
+struct Builder {
+  Sampling* s;
+  void Contact(const Vec3& c, const Vec3& z, const Vec3& x0, ContactKind k, float u, float v,
+               int seg, float axial) {
+    s->cx.push_back(float(c.x())); s->cy.push_back(float(c.y())); s->cz.push_back(float(c.z()));
+    s->zx.push_back(float(z.x())); s->zy.push_back(float(z.y())); s->zz.push_back(float(z.z()));
+    s->rx.push_back(float(x0.x())); s->ry.push_back(float(x0.y())); s->rz.push_back(float(x0.z()));
+    s->kind.push_back(k);
+    s->u.push_back(u); s->v.push_back(v); s->segment.push_back(seg); s->axial.push_back(axial);
+  }
+};
+
+void SamplePlane(const geometry::Primitive& p, const Options& o, Sampling* s) {
+  const geometry::Plane& pl = *p.plane();
+  const geometry::PlaneFrame& f = p.frame;
+  const double h = 0.5 * pl.thickness;
+  Builder b{s};
+  if (o.faces) {
+    double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+    for (const auto& q : f.polygon) {
+      u0 = std::min(u0, q.x()); u1 = std::max(u1, q.x());
+      v0 = std::min(v0, q.y()); v1 = std::max(v1, q.y());
+    }
+    // Cell-centred grid over the polygon's box, aligned with the frame
+    // (min-area rectangle): each contact stands for one step × step cell, so
+    // no contact falls on the boundary of a rectangle.
+    const int nu = std::max(1, int(std::ceil((u1 - u0) / o.step - 1e-9)));
+    const int nv = std::max(1, int(std::ceil((v1 - v0) / o.step - 1e-9)));
+    const double su = u0 + 0.5 * ((u1 - u0) - (nu - 1) * o.step);
+    const double sv = v0 + 0.5 * ((v1 - v0) - (nv - 1) * o.step);
+    for (int side = 0; side < (pl.two_sided ? 2 : 1); ++side) {
+      const Vec3 z = side == 0 ? Vec3(-pl.normal) : pl.normal;
+      const double lift = side == 0 ? h : -h;
+      for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+          const Vec2 q(su + i * o.step, sv + j * o.step);
+          if (!geometry::polygon::Contains(f.polygon, q)) continue;
+          const Vec3 c = f.origin + q.x() * f.e1 + q.y() * f.e2 + lift * pl.normal;
+          b.Contact(c, z, f.e1, side == 0 ? ContactKind::kFace : ContactKind::kBackFace,
+                    float(q.x()), float(q.y()), -1, 0.f);
+        }
+      }
+    }
+  }
+  if (o.edges) {
+    // Evenly along the perimeter by arc length, at mid-positions.
+    const std::size_t n = f.polygon.size();
+    const double per = f.perimeter;
+    const int count = std::max(1, int(std::lround(per / o.step)));
+    const double ds = per / count;
+    std::size_t seg = 0;
+    double seg_start = 0;
+    for (int j = 0; j < count; ++j) {
+      const double at = (j + 0.5) * ds;
+      double len = (f.polygon[(seg + 1) % n] - f.polygon[seg]).norm();
+      while (at > seg_start + len && seg + 1 < n) {
+        seg_start += len;
+        ++seg;
+        len = (f.polygon[(seg + 1) % n] - f.polygon[seg]).norm();
+      }
+      if (len < 1e-12) continue;
+      const Vec2 a = f.polygon[seg], e2 = (f.polygon[(seg + 1) % n] - a) / len;
+      const Vec2 q = a + std::clamp(at - seg_start, 0.0, len) * e2;
+      const Vec2 m(-e2.y(), e2.x());  // inward for a counter-clockwise polygon
+      const Vec3 e3 = e2.x() * f.e1 + e2.y() * f.e2;
+      const Vec3 m3 = m.x() * f.e1 + m.y() * f.e2;
+      const Vec3 c = f.origin + q.x() * f.e1 + q.y() * f.e2;
+      b.Contact(c, m3, e3, ContactKind::kEdge, float(q.x()), float(q.y()), int(seg), 0.f);
+    }
+  }
+}
+
+void SampleCylinder(const geometry::Primitive& p, const Options& o, Sampling* s) {
+  const geometry::Cylinder& cy = *p.cylinder();
+  const Vec3 b1 = p.box.axes.col(1), b2 = p.box.axes.col(2);
+  const int na = std::max(1, int(std::lround(cy.length / o.step)));
+  const int nc = std::max(4, int(std::lround(2 * std::numbers::pi * cy.radius / o.step)));
+  Builder b{s};
+  for (int i = 0; i < na; ++i) {
+    const double ax = -0.5 * cy.length + (i + 0.5) * cy.length / na;
+    for (int j = 0; j < nc; ++j) {
+      const double psi = 2 * std::numbers::pi * j / nc;
+      const Vec3 r = std::cos(psi) * b1 + std::sin(psi) * b2;
+      b.Contact(cy.point + ax * cy.axis + cy.radius * r, -r, cy.axis, ContactKind::kSurface, 0.f,
+                0.f, -1, float(ax));
+    }
+  }
+}
+
+void SampleSphere(const geometry::Primitive& p, const Options& o, Sampling* s) {
+  const geometry::Sphere& sp = *p.sphere();
+  const int n = std::max(8, int(std::lround(4 * std::numbers::pi * sp.radius * sp.radius /
+                                            (o.step * o.step))));
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  Builder b{s};
+  for (int i = 0; i < n; ++i) {
+    const double zc = 1.0 - 2.0 * (i + 0.5) / n;
+    const double rr = std::sqrt(std::max(0.0, 1 - zc * zc));
+    const double th = golden * i;
+    const Vec3 r(rr * std::cos(th), rr * std::sin(th), zc);
+    b.Contact(sp.center + sp.radius * r, -r, AnyPerpendicular(r), ContactKind::kSurface, 0.f, 0.f,
+              -1, 0.f);
+  }
+}
+
+double EstimatePoses(const geometry::Primitive& p, const Options& o) {
+  const double s2 = o.step * o.step;
+  double contacts = 0;
+  if (const auto* pl = p.plane()) {
+    contacts = (o.faces ? (pl->two_sided ? 2 : 1) * (p.box.extents[0] / o.step + 2) *
+                              (p.box.extents[1] / o.step + 2)
+                        : 0) +
+               (o.edges ? p.frame.perimeter / o.step + 1 : 0);
+  } else if (const auto* c = p.cylinder()) {
+    contacts = (c->length / o.step + 1) * (2 * std::numbers::pi * c->radius / o.step + 4);
+  } else {
+    const auto* sp = p.sphere();
+    contacts = 4 * std::numbers::pi * sp->radius * sp->radius / s2 + 8;
+  }
+  return contacts * o.rotations;
+}
+
+}  // namespace
+
+Result<Sampling> Sample(const geometry::Primitive& p, const Options& o) {
+  if (auto st = o.Validate(); !st) return st.error();
+  const double est = EstimatePoses(p, o);
+  if (est > kMaxPosesPerPrimitive)
+    return Fail("primitive ", p.id, ": sampling would need about ", est,
+                " poses (limit ", kMaxPosesPerPrimitive, "); use a larger step");
+  Sampling s;
+  s.primitive_id = p.id;
+  s.rotations = o.rotations;
+  switch (p.type()) {
+    case geometry::PrimitiveType::kPlane: SamplePlane(p, o, &s); break;
+    case geometry::PrimitiveType::kCylinder: SampleCylinder(p, o, &s); break;
+    case geometry::PrimitiveType::kSphere: SampleSphere(p, o, &s); break;
+  }
+  // Per-pose orientations: x = cos θ·x0 + sin θ·y0, y = z × x, with y0 = z × x0.
+  const std::size_t C = s.contacts(), R = std::size_t(o.rotations);
+  s.qw.resize(C * R); s.qx.resize(C * R); s.qy.resize(C * R); s.qz.resize(C * R);
+  for (std::size_t c = 0; c < C; ++c) {
+    const Vec3 z(s.zx[c], s.zy[c], s.zz[c]);
+    const Vec3 x0 = Vec3(s.rx[c], s.ry[c], s.rz[c]).normalized();
+    const Vec3 y0 = z.cross(x0);
+    for (std::size_t k = 0; k < R; ++k) {
+      const double th = 2 * std::numbers::pi * double(k) / double(R);
+      const Vec3 x = std::cos(th) * x0 + std::sin(th) * y0;
+      geometry::Mat3 M;
+      M.col(0) = x;
+      M.col(1) = z.cross(x);
+      M.col(2) = z;
+      Eigen::Quaterniond q(M);
+      q.normalize();
+      if (q.w() < 0) q.coeffs() = -q.coeffs();
+      const std::size_t i = c * R + k;
+      s.qw[i] = float(q.w()); s.qx[i] = float(q.x()); s.qy[i] = float(q.y()); s.qz[i] = float(q.z());
+    }
+  }
+  return s;
+}
+
+}  // namespace afford::sampling
