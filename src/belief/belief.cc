@@ -106,7 +106,7 @@ void DecideField(const Decision& dec, const float* x, FieldRef out) {
       const float lam = dec.op == Comparison::kGreater ? dec.lambda : -dec.lambda;
       const float beta = dec.beta1;
       for (std::size_t i = 0; i < out.n; ++i) {
-        const float g = 1.0f / (1.0f + std::exp(-lam * (x[i] - beta)));
+        const float g = 1.0f / (1.0f + FastExp(-lam * (x[i] - beta)));
         out.b[i] = eta * g;
         out.d[i] = eta - eta * g;
       }
@@ -115,7 +115,7 @@ void DecideField(const Decision& dec, const float* x, FieldRef out) {
     case Comparison::kInterval: {
       const float lam = dec.lambda, b1 = dec.beta1, b2 = dec.beta2;
       for (std::size_t i = 0; i < out.n; ++i) {
-        const float g = 1.0f / ((1.0f + std::exp(-lam * (x[i] - b1))) * (1.0f + std::exp(lam * (x[i] - b2))));
+        const float g = (1.0f / (1.0f + FastExp(-lam * (x[i] - b1)))) * (1.0f / (1.0f + FastExp(lam * (x[i] - b2))));
         out.b[i] = eta * g;
         out.d[i] = eta - eta * g;
       }

@@ -337,18 +337,31 @@ inline void MergeStats(NodeStats* s, const Accum& a) {
 
 // ---------------------------------------------------------------- workspace
 struct Workspace {
-  std::vector<float> b, d;  // (slots × kBlock)
+  std::vector<float> b, d;  // (slots × kBlock) scratch
   std::vector<float> in;    // (inputs × kBlock)
+  std::vector<float> e;     // (kBlock) E(a+) scratch for statistics
   std::vector<std::uint32_t> i, j;  // pair indices (kBlock)
+  std::vector<float*> pb, pd;       // (slots): where each slot lives for this block
+  // Grows the buffers (never shrinks, never clears: every slot is written
+  // before it is read), so a thread's workspace allocates once.
   void Reserve(int slots, int inputs) {
-    b.assign(std::size_t(std::max(slots, 1)) * kBlock, 0.f);
-    d.assign(std::size_t(std::max(slots, 1)) * kBlock, 0.f);
-    in.assign(std::size_t(inputs) * kBlock, 0.f);
-    i.assign(kBlock, 0);
-    j.assign(kBlock, 0);
+    const std::size_t ns = std::size_t(std::max(slots, 1)) * kBlock;
+    if (b.size() < ns) { b.resize(ns); d.resize(ns); }
+    if (in.size() < std::size_t(inputs) * kBlock) in.resize(std::size_t(inputs) * kBlock);
+    if (e.size() < kBlock) { e.resize(kBlock); i.resize(kBlock); j.resize(kBlock); }
+    pb.resize(std::size_t(std::max(slots, 1)));
+    pd.resize(std::size_t(std::max(slots, 1)));
+    ResetSlots();
   }
-  float* B(int slot) { return b.data() + std::size_t(slot) * kBlock; }
-  float* D(int slot) { return d.data() + std::size_t(slot) * kBlock; }
+  // All slots back to scratch memory.
+  void ResetSlots() {
+    for (std::size_t s = 0; s < pb.size(); ++s) {
+      pb[s] = b.data() + s * kBlock;
+      pd[s] = d.data() + s * kBlock;
+    }
+  }
+  float* B(int slot) { return pb[std::size_t(slot)]; }
+  float* D(int slot) { return pd[std::size_t(slot)]; }
   float* In(int k) { return in.data() + std::size_t(k) * kBlock; }
 };
 
@@ -408,24 +421,30 @@ void RunOps(const StageProgram& sp, std::size_t n, Workspace& ws, const std::vec
 }
 
 void BlockStats(const float* b, const float* d, std::size_t n, std::uint32_t first_index,
-                const std::uint32_t* index_i, const std::uint32_t* index_j, Accum* acc, TopK* top) {
-  double sum = 0;
-  float mx = acc->count ? acc->max : -1.f;
+                const std::uint32_t* index_i, const std::uint32_t* index_j, float* e, Accum* acc,
+                TopK* top) {
+  // Vectorisable passes: E, then sum / max / count, then the rare top-k offers.
+  float sum = 0, mx = -1.f;
   std::size_t above = 0;
+#pragma omp simd reduction(+ : sum, above) reduction(max : mx)
   for (std::size_t k = 0; k < n; ++k) {
-    const float e = 0.5f * (1.0f + b[k] - d[k]);
-    sum += e;
-    mx = std::max(mx, e);
-    above += e > 0.5f ? 1 : 0;
-    if (top->k && (top->n < top->k || e >= top->v[top->n - 1].e)) {
+    const float ek = 0.5f * (1.0f + b[k] - d[k]);
+    e[k] = ek;
+    sum += ek;
+    mx = std::max(mx, ek);
+    above += ek > 0.5f ? 1 : 0;
+  }
+  if (top->k) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (top->n == top->k && e[k] < top->v[top->n - 1].e) continue;
       const std::uint32_t i = index_i ? index_i[k] : first_index + std::uint32_t(k);
       const std::uint32_t j = index_j ? index_j[k] : 0;
-      top->Offer({e, i, j, b[k], d[k]});
+      top->Offer({e[k], i, j, b[k], d[k]});
     }
   }
+  acc->max = acc->count ? std::max(acc->max, mx) : mx;
   acc->count += n;
-  acc->sum += sum;
-  acc->max = mx;
+  acc->sum += double(sum);
   acc->above += above;
 }
 
@@ -565,43 +584,46 @@ void LoadPoseInputs(const StageProgram& sp, const sampling::Sampling& s,
 
 PrimitiveEvaluation Evaluator::Evaluate(const geometry::Primitive& p, const sampling::Sampling& s,
                                         const NodeEvidence* evidence) const {
+  PrimitiveEvaluation out;
+  EvaluateInto(p, s, evidence, &out);
+  return out;
+}
+
+void Evaluator::EvaluateInto(const geometry::Primitive& p, const sampling::Sampling& s,
+                             const NodeEvidence* evidence, PrimitiveEvaluation* outp) const {
   const Program& prog = *program_;
   const auto& nodes = h_->nodes();
   const std::size_t K = nodes.size();
-  PrimitiveEvaluation out;
+  PrimitiveEvaluation& out = *outp;
   out.primitive_id = p.id;
   out.poses = s.size();
   out.evaluated = active_;
   out.fields.resize(K);
-  out.stats.resize(K);
+  out.stats.assign(K, NodeStats{});
   out.best_poses.resize(K);
   out.best_pairs.resize(K);
-  EvalContext ctx{prog, p, s, evidence, options_};
-  std::vector<Mass> consts;
-  out.primitive_values = PrimitiveValues(*h_, ctx, &consts);
-  for (int k : prog.prim_nodes) {
-    const Mass m = out.primitive_values[k];
-    out.stats[k] = {1, belief::Expected(m), belief::Expected(m), belief::Expected(m) > 0.5f ? 1u : 0u};
-  }
+  out.pair_candidate_poses = out.pairs_evaluated = 0;
   const int threads = ThreadCount(options_.threads);
   const auto t0 = std::chrono::steady_clock::now();
-  // Grasp-volume extents.
+  // Grasp-volume extents (buffers reused when the size matches).
   const std::size_t N = s.size(), C = s.contacts();
   out.extents.vxs.resize(N); out.extents.vxa.resize(N);
   out.extents.vys.resize(N); out.extents.vya.resize(N);
   {
     const std::size_t chunk = 256;
     const std::ptrdiff_t nchunks = std::ptrdiff_t((C + chunk - 1) / chunk);
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1)
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1 && nchunks > 1)
     for (std::ptrdiff_t q = 0; q < nchunks; ++q) {
       const std::size_t c0 = std::size_t(q) * chunk, c1 = std::min(C, c0 + chunk);
       sampling::ComputeExtentsRange(p, s, robot_.beta_F, c0, c1, &out.extents);
     }
   }
   out.extents_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  for (int k : prog.pose.nodes) out.fields[k].assign(N, {});
+  for (int k : prog.pose.nodes) {
+    out.fields[k].b.resize(N);
+    out.fields[k].d.resize(N);
+  }
   RunStages(p, s, evidence, &out, /*compute=*/true);
-  return out;
 }
 
 void Evaluator::UpdatePoses(const geometry::Primitive& p, const sampling::Sampling& s,
@@ -814,7 +836,7 @@ struct PairStage {
 
 #pragma omp parallel num_threads(threads) if (threads > 1 && nchunks > 1)
     {
-      Workspace ws;
+      static thread_local Workspace ws;
       ws.Reserve(prog.pair.num_slots, kNumPairInputs);
       std::vector<TopK> tops(PN);
 #pragma omp for schedule(dynamic, 1)
@@ -847,7 +869,7 @@ struct PairStage {
           RunOps(prog.pair, n, ws, consts, &compact, ev);
           for (std::size_t q = 0; q < PN; ++q) {
             const int slot = prog.pair.node_slot[pair_nodes[q]];
-            BlockStats(ws.B(slot), ws.D(slot), n, 0, ws.i.data(), ws.j.data(), &cacc[q], &tops[q]);
+            BlockStats(ws.B(slot), ws.D(slot), n, 0, ws.i.data(), ws.j.data(), ws.e.data(), &cacc[q], &tops[q]);
           }
           npairs += n;
           n = 0;
@@ -928,12 +950,17 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
   // Evaluate every block (composition + evidence) and collect statistics.
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
-    Workspace ws;
-    if (compute) ws.Reserve(prog.pose.num_slots, kNumPoseInputs);
+    static thread_local Workspace ws;
+    ws.Reserve(compute ? prog.pose.num_slots : 1, kNumPoseInputs);
 #pragma omp for schedule(dynamic, 4)
     for (std::ptrdiff_t bi = 0; bi < std::ptrdiff_t(nb); ++bi) {
       const std::size_t first = std::size_t(bi) * kBlock, n = std::min(kBlock, N - first);
       if (compute) {
+        // Node results are written straight into the output fields.
+        for (int k : pose_nodes) {
+          ws.pb[std::size_t(prog.pose.node_slot[k])] = out->fields[k].b.data() + first;
+          ws.pd[std::size_t(prog.pose.node_slot[k])] = out->fields[k].d.data() + first;
+        }
         LoadPoseInputs(prog.pose, s, out->extents, up, nullptr, first, n, ws);
         EvidenceFn ev;
         if (evidence) {
@@ -949,13 +976,8 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
         const int k = pose_nodes[q];
         const float* fb = out->fields[k].b.data() + first;
         const float* fd = out->fields[k].d.data() + first;
-        if (compute) {
-          const int slot = prog.pose.node_slot[k];
-          std::copy(ws.B(slot), ws.B(slot) + n, out->fields[k].b.begin() + first);
-          std::copy(ws.D(slot), ws.D(slot) + n, out->fields[k].d.begin() + first);
-        }
         TopK top{best, 0, topbuf.data() + (std::size_t(bi) * P + q) * std::size_t(std::max(best, 1))};
-        BlockStats(fb, fd, n, std::uint32_t(first), nullptr, nullptr, &acc[std::size_t(bi) * P + q], &top);
+        BlockStats(fb, fd, n, std::uint32_t(first), nullptr, nullptr, ws.e.data(), &acc[std::size_t(bi) * P + q], &top);
         topn[std::size_t(bi) * P + q] = top.n;
       }
     }

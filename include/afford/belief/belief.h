@@ -112,10 +112,35 @@ template <class T> constexpr MassT<T> Not(MassT<T> x) { return {x.d, x.b}; }
 // Sigmoid threshold decisions (thesis §4.5)
 // ---------------------------------------------------------------------------
 
+// exp(x) for float without branches or library calls, so that loops over
+// fields vectorise: Cody–Waite range reduction x = n·ln2 + r, |r| ≤ ln2/2,
+// a degree-6 polynomial for e^r, and 2^n through the exponent bits. Relative
+// error below 2e-7 on [−87, 88]; arguments outside are clamped (exp(−87) ≈ 0
+// and exp(88) ≈ 1.6e38 are all a sigmoid needs).
+inline float FastExp(float x) {
+  x = x < -87.0f ? -87.0f : (x > 88.0f ? 88.0f : x);
+  const float n = __builtin_floorf(x * 1.44269504088896341f + 0.5f);
+  float r = x - n * 0.693359375f;
+  r = r - n * -2.12194440e-4f;
+  float p = 1.9875691500e-4f;
+  p = p * r + 1.3981999507e-3f;
+  p = p * r + 8.3334519073e-3f;
+  p = p * r + 4.1665795894e-2f;
+  p = p * r + 1.6666665459e-1f;
+  p = p * r + 5.0000001201e-1f;
+  p = p * r * r + r + 1.0f;
+  const int e = static_cast<int>(n) + 127;
+  float scale;
+  const unsigned bits = static_cast<unsigned>(e) << 23;
+  __builtin_memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+inline double FastExp(double x) { return std::exp(x); }
+
 // sigm_{λ,β}(x) = 1 / (1 + exp(−λ(x − β)))
 template <class T>
 inline T Sigmoid(T lambda, T beta, T x) {
-  return T(1) / (T(1) + std::exp(-lambda * (x - beta)));
+  return T(1) / (T(1) + FastExp(-lambda * (x - beta)));
 }
 
 enum class Comparison { kGreater, kLess, kInterval };
@@ -214,7 +239,7 @@ inline float Kernel(const KernelOptions& o, const float t[3], const float q[4],
   const float d2 = dx * dx + dy * dy + dz * dz;
   const float dot = std::fabs(q[0] * q_ref[0] + q[1] * q_ref[1] + q[2] * q_ref[2] + q[3] * q_ref[3]);
   const float inv2s2 = static_cast<float>(0.5 / (o.sigma_pos * o.sigma_pos));
-  return std::exp(-d2 * inv2s2 + KernelKappa(o) * (std::fmin(dot, 1.0f) - 1.0f));
+  return FastExp(-d2 * inv2s2 + KernelKappa(o) * (std::fmin(dot, 1.0f) - 1.0f));
 }
 
 // A selective observation spread by the kernel: at pose x,

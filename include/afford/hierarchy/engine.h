@@ -117,6 +117,11 @@ class Evaluator {
   PrimitiveEvaluation Evaluate(const geometry::Primitive& p, const sampling::Sampling& s,
                                const NodeEvidence* evidence = nullptr) const;
 
+  // Same, reusing the buffers of *out (no allocation when the sampling size
+  // is unchanged): the steady-state form for repeated evaluation.
+  void EvaluateInto(const geometry::Primitive& p, const sampling::Sampling& s,
+                    const NodeEvidence* evidence, PrimitiveEvaluation* out) const;
+
   // Re-evaluates pose-level nodes for the listed poses only (e.g. the poses an
   // observation reached), updating out->fields in place; statistics and best
   // poses are recomputed with RefreshStats(). `out` must come from Evaluate()
