@@ -13,3 +13,9 @@ add_executable(afford
 target_link_libraries(afford PRIVATE afford::io afford::hierarchy afford::perception
                       afford::fusion afford::memory afford::selection afford::evaluation)
 target_include_directories(afford PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+afford_add_test(afford_cli_test SOURCES afford_cli_test.cc DEPS afford::io afford::hierarchy)
+if(TARGET afford_cli_test)
+  add_dependencies(afford_cli_test afford)
+  target_compile_definitions(afford_cli_test PRIVATE AFFORD_BIN="$<TARGET_FILE:afford>")
+endif()

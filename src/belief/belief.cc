@@ -1,5 +1,7 @@
 #include "afford/belief/belief.h"
 
+#include <algorithm>
+
 namespace afford::belief {
 
 float Gamma(const Decision& dec, float x) {
@@ -69,7 +71,7 @@ void OrConstant(ConstFieldRef x, Mass m, FieldRef out) {
 
 namespace {
 inline void FuseOne(float& ab, float& ad, float ob, float od, double& ksum, std::size_t& tc) {
-  const float au = 1.0f - ab - ad, ou = 1.0f - ob - od;
+  const float au = std::max(0.0f, 1.0f - ab - ad), ou = std::max(0.0f, 1.0f - ob - od);
   const float pb = ab * ob + ab * ou + au * ob;
   const float pd = ad * od + ad * ou + au * od;
   const float pu = au * ou;

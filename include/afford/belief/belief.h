@@ -14,6 +14,7 @@
 // loops that the compiler vectorises and that never allocate.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <span>
@@ -67,7 +68,9 @@ struct Combination {
 // event. No NaN is ever produced.
 template <class T>
 constexpr Combination<T> Dempster(MassT<T> m1, MassT<T> m2) {
-  const T u1 = m1.u(), u2 = m2.u();
+  // Clamp at 0: when b + d rounds to just above 1, a negative u would let the
+  // normaliser cancel and the quotients leave [0, 1].
+  const T u1 = std::max(T(0), m1.u()), u2 = std::max(T(0), m2.u());
   const T pb = m1.b * m2.b + m1.b * u2 + u1 * m2.b;
   const T pd = m1.d * m2.d + m1.d * u2 + u1 * m2.d;
   const T pu = u1 * u2;
