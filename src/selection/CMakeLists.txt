@@ -1,3 +1,3 @@
-# Placeholder: the selection stage is built by its issue's work.
-add_library(afford_selection INTERFACE)
-add_library(afford::selection ALIAS afford_selection)
+# Next-observation selection (thesis eq. 7.7 / Algorithm 3, and our strategies).
+afford_add_library(selection SOURCES next_observation.cc DEPS afford::core)
+afford_add_test(next_observation_test SOURCES next_observation_test.cc DEPS afford::selection)

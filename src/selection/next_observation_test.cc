@@ -1,0 +1,238 @@
+#include "afford/selection/next_observation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace afford::selection {
+namespace {
+
+// A random valid belief field with distinct values.
+void RandomField(std::size_t n, std::uint64_t seed, std::vector<float>* b, std::vector<float>* d) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  b->resize(n);
+  d->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float m = U(rng), s = U(rng);
+    (*b)[i] = m * s;
+    (*d)[i] = m * (1.0f - s);
+  }
+}
+
+Candidates Make(const std::vector<float>& b, const std::vector<float>& d,
+                const std::vector<std::size_t>& observed = {}) {
+  Candidates c;
+  c.b = b;
+  c.d = d;
+  c.observed = observed;
+  return c;
+}
+
+TEST(Strategy, NamesRoundTrip) {
+  for (Strategy s : AllStrategies()) EXPECT_EQ(StrategyFromString(ToString(s)), s);
+  EXPECT_EQ(AllStrategies().front(), Strategy::kPaper);
+  EXPECT_FALSE(StrategyFromString("random").has_value());
+  EXPECT_EQ(ToString(Strategy::kBoundary), "boundary");
+}
+
+TEST(Options, ValidateSaysWhatIsWrong) {
+  EXPECT_TRUE(Options{}.Validate().ok());
+  Options o;
+  o.top_fraction = 0;
+  EXPECT_NE(o.Validate().message().find("top_fraction"), std::string::npos);
+  o = {};
+  o.boundary_alpha = 1.5;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.boundary_gamma = 0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = {};
+  o.boundary_top_fraction = -0.1;
+  EXPECT_FALSE(o.Validate().ok());
+}
+
+TEST(SelectNext, RejectsMalformedCandidates) {
+  std::mt19937_64 rng(1);
+  std::vector<float> b(4, 0.0f), d(3, 0.0f), d4(4, 0.0f);
+  EXPECT_FALSE(SelectNext({}, Make(b, d), rng).ok());
+  std::vector<float> empty;
+  EXPECT_FALSE(SelectNext({}, Make(empty, empty), rng).ok());
+  EXPECT_FALSE(SelectNext({}, Make(b, d4, {7}), rng).ok());           // index out of range
+  EXPECT_FALSE(SelectNext({}, Make(b, d4, {0, 1, 2, 3}), rng).ok());  // all observed
+  Options spread;
+  spread.strategy = Strategy::kSpread;
+  auto r = SelectNext(spread, Make(b, d4), rng);  // no points
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("points"), std::string::npos);
+  Candidates c = Make(b, d4);
+  std::vector<float> pts(7, 0.0f);  // not N*dim
+  c.points = pts;
+  c.dim = 2;
+  EXPECT_FALSE(SelectNext({}, c, rng).ok());
+}
+
+TEST(Paper, VacuousBeliefGivesUniformFirstPick) {
+  const std::size_t n = 100;
+  std::vector<float> b(n, 0.0f), d(n, 0.0f);
+  std::mt19937_64 rng(7);
+  std::vector<int> hits(n, 0);
+  Workspace ws;
+  for (int t = 0; t < 3000; ++t) {
+    auto r = SelectNext({}, Make(b, d), rng, &ws);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->pool, n);  // every pose ties at C = 1
+    ++hits[r->index];
+  }
+  // Uniform: every index is drawn (P(miss) ≈ 1e-13 each) and none dominates.
+  for (int h : hits) {
+    EXPECT_GT(h, 0);
+    EXPECT_LT(h, 90);
+  }
+}
+
+TEST(Paper, PicksOnlyFromTheTopQuarter) {
+  const std::size_t n = 1000;
+  std::vector<float> b, d;
+  RandomField(n, 11, &b, &d);
+  std::vector<float> c(n);
+  for (std::size_t i = 0; i < n; ++i) c[i] = static_cast<float>(PaperScore(b[i], d[i]));
+  std::vector<float> sorted = c;
+  std::sort(sorted.begin(), sorted.end(), std::greater<float>());
+  const float cut = sorted[249];  // ⌈0.25·1000⌉ = 250 best
+  std::mt19937_64 rng(3);
+  std::set<std::size_t> seen;
+  for (int t = 0; t < 2000; ++t) {
+    auto r = SelectNext({}, Make(b, d), rng);
+    ASSERT_TRUE(r.ok());
+    EXPECT_GE(c[r->index], cut);
+    EXPECT_EQ(r->pool, 250u);
+    EXPECT_NEAR(r->score, c[r->index], 1e-6);
+    seen.insert(r->index);
+  }
+  EXPECT_GT(seen.size(), 200u);  // it really draws among them, not always the best
+}
+
+TEST(Paper, TiesAtTheCutAreIncludedAndObservedExcluded) {
+  // 8 poses: 2 with C = 1 (vacuous), 6 with C = 0.5; top 25% = 2 poses.
+  std::vector<float> b = {0, 0, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f};
+  std::vector<float> d(8, 0.0f);
+  std::mt19937_64 rng(5);
+  for (int t = 0; t < 50; ++t) {
+    auto r = SelectNext({}, Make(b, d), rng);
+    ASSERT_TRUE(r.ok());
+    EXPECT_LT(r->index, 2u);
+  }
+  // Observing pose 0 leaves 7 free poses: ⌈0.25·7⌉ = 2, the cut is C = 0.5,
+  // so every free pose ties into the pool.
+  auto r = SelectNext({}, Make(b, d, {0}), rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NE(r->index, 0u);
+  EXPECT_EQ(r->pool, 7u);
+}
+
+TEST(Paper, ConflictRaisesTheScore) {
+  EXPECT_DOUBLE_EQ(PaperScore(0, 0), 1.0);
+  EXPECT_NEAR(PaperScore(0.5f, 0.5f), 0.25, 1e-7);  // u = 0, conflict b·d
+  EXPECT_NEAR(PaperScore(0.9f, 0.0f), 0.1, 1e-6);
+}
+
+TEST(Boundary, ScoreFavoursBalancedUncertainEvidence) {
+  // a = 1 where b = d; a = 0 where only one outcome was seen.
+  EXPECT_NEAR(BoundaryScore(0.2f, 0.2f, 0.1, 1.0, 1.0), 0.6, 1e-6);
+  EXPECT_NEAR(BoundaryScore(0.4f, 0.0f, 0.1, 1.0, 1.0), 0.6 * 0.1, 1e-6);
+  EXPECT_NEAR(BoundaryScore(0.0f, 0.0f, 0.1, 1.0, 2.0), 1.0, 1e-6);
+  EXPECT_GT(BoundaryScore(0.1f, 0.1f, 0.1, 1.0, 2.0), BoundaryScore(0.1f, 0.0f, 0.1, 1.0, 2.0));
+  EXPECT_GT(BoundaryScore(0.1f, 0.1f, 0.1, 1.0, 2.0), BoundaryScore(0.4f, 0.4f, 0.1, 1.0, 2.0));
+}
+
+TEST(Boundary, PicksTheArgmaxAndExplains) {
+  std::vector<float> b = {0.9f, 0.3f, 0.05f, 0.0f, 0.2f};
+  std::vector<float> d = {0.0f, 0.3f, 0.05f, 0.6f, 0.1f};
+  Options o;
+  o.strategy = Strategy::kBoundary;
+  std::mt19937_64 rng(1);
+  auto r = SelectNext(o, Make(b, d), rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->index, 2u);  // b = d and u = 0.9: the most uncertain balanced pose
+  EXPECT_NE(r->reason.find("boundary"), std::string::npos);
+  EXPECT_NE(r->reason.find("ambiguity"), std::string::npos);
+  // With pose 2 observed the next best balanced pose is 1.
+  auto r2 = SelectNext(o, Make(b, d, {2}), rng);
+  ASSERT_TRUE(r2.ok());
+  EXPECT_EQ(r2->index, 1u);
+}
+
+TEST(Boundary, VacuousBeliefGivesUniformFirstPick) {
+  std::vector<float> b(50, 0.0f), d(50, 0.0f);
+  Options o;
+  o.strategy = Strategy::kBoundary;
+  std::mt19937_64 rng(2);
+  std::set<std::size_t> seen;
+  for (int t = 0; t < 500; ++t) {
+    auto r = SelectNext(o, Make(b, d), rng);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->pool, 50u);
+    seen.insert(r->index);
+  }
+  EXPECT_EQ(seen.size(), 50u);
+}
+
+TEST(Spread, PicksTheFarthestUncertainPoint) {
+  // Points on a line at 0..9; observed 0 and 3.
+  std::vector<float> pts(10), b(10, 0.0f), d(10, 0.0f);
+  for (int i = 0; i < 10; ++i) pts[i] = static_cast<float>(i);
+  Options o;
+  o.strategy = Strategy::kSpread;
+  Candidates c = Make(b, d);
+  std::vector<std::size_t> obs = {0, 3};
+  c.observed = obs;
+  c.points = pts;
+  c.dim = 1;
+  std::mt19937_64 rng(1);
+  auto r = SelectNext(o, c, rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->index, 9u);
+  // A certain far point loses to an uncertain nearer one.
+  b[9] = 0.9f;
+  r = SelectNext(o, c, rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->index, 8u);
+}
+
+TEST(SelectNext, DeterministicForASeed) {
+  std::vector<float> b, d;
+  RandomField(500, 4, &b, &d);
+  for (Strategy s : {Strategy::kPaper, Strategy::kBoundary}) {
+    Options o;
+    o.strategy = s;
+    std::mt19937_64 r1(99), r2(99);
+    for (int t = 0; t < 20; ++t) {
+      auto a = SelectNext(o, Make(b, d), r1);
+      auto c = SelectNext(o, Make(b, d), r2);
+      ASSERT_TRUE(a.ok() && c.ok());
+      EXPECT_EQ(a->index, c->index);
+    }
+  }
+}
+
+TEST(SelectNext, ReasonNamesTheScoreComponents) {
+  std::vector<float> b(10, 0.0f), d(10, 0.0f);
+  std::mt19937_64 rng(1);
+  auto r = SelectNext({}, Make(b, d), rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NE(r->reason.find("paper: C = u + b*d = 1.000"), std::string::npos) << r->reason;
+  EXPECT_NE(r->reason.find("10 top-25%"), std::string::npos) << r->reason;
+  Options quiet;
+  quiet.explain = false;
+  auto q = SelectNext(quiet, Make(b, d), rng);
+  ASSERT_TRUE(q.ok());
+  EXPECT_TRUE(q->reason.empty());
+}
+
+}  // namespace
+}  // namespace afford::selection
