@@ -20,7 +20,7 @@ def read_ply(path):
     return [struct.unpack_from("<fffBBB", data, 15 * i) for i in range(n)]
 
 
-def project(p, yaw=math.radians(-35), pitch=math.radians(35)):
+def project(p, yaw=math.radians(60), pitch=math.radians(40)):
     x, y, z = p
     cx, sx = math.cos(yaw), math.sin(yaw)
     x, y = cx * x - sx * y, sx * x + cx * y
