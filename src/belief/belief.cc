@@ -71,6 +71,7 @@ void OrConstant(ConstFieldRef x, Mass m, FieldRef out) {
 
 namespace {
 inline void FuseOne(float& ab, float& ad, float ob, float od, double& ksum, std::size_t& tc) {
+  if (ob == 0.0f && od == 0.0f) return;  // vacuous: the identity, bit for bit
   const float au = std::max(0.0f, 1.0f - ab - ad), ou = std::max(0.0f, 1.0f - ob - od);
   const float pb = ab * ob + ab * ou + au * ob;
   const float pd = ad * od + ad * ou + au * od;

@@ -70,6 +70,8 @@ template <class T>
 constexpr Combination<T> Dempster(MassT<T> m1, MassT<T> m2) {
   // Clamp at 0: when b + d rounds to just above 1, a negative u would let the
   // normaliser cancel and the quotients leave [0, 1].
+  if (m2.b == T(0) && m2.d == T(0)) return {m1, T(0), false};  // vacuous: the identity, exactly
+  if (m1.b == T(0) && m1.d == T(0)) return {m2, T(0), false};
   const T u1 = std::max(T(0), m1.u()), u2 = std::max(T(0), m2.u());
   const T pb = m1.b * m2.b + m1.b * u2 + u1 * m2.b;
   const T pd = m1.d * m2.d + m1.d * u2 + u1 * m2.d;
