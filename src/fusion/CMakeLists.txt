@@ -1,3 +1,5 @@
-# Placeholder: the fusion stage is built by its issue's work.
-add_library(afford_fusion INTERFACE)
-add_library(afford::fusion ALIAS afford_fusion)
+# Evidence fusion: observations and the fused belief of a scene (SPEC §7, §8).
+afford_add_library(fusion SOURCES observation.cc fused_scene.cc
+  DEPS afford::hierarchy afford::sampling afford::belief)
+afford_add_test(fusion_test SOURCES fusion_test.cc DEPS afford::fusion)
+afford_add_benchmark(fusion_benchmark SOURCES fusion_benchmark.cc DEPS afford::fusion)

@@ -1,3 +1,7 @@
-# Placeholder: the memory stage is built by its issue's work.
-add_library(afford_memory INTERFACE)
-add_library(afford::memory ALIAS afford_memory)
+# The persistent observation memory (SQLite, WAL; docs/MEMORY.md).
+find_package(SQLite3 REQUIRED)
+afford_add_library(memory SOURCES memory.cc scene_loader.cc
+  DEPS afford::fusion afford::io SQLite::SQLite3 nlohmann_json::nlohmann_json)
+afford_add_test(memory_test SOURCES memory_test.cc DEPS afford::memory)
+afford_add_test(rebuild_test SOURCES rebuild_test.cc DEPS afford::memory)
+afford_add_benchmark(memory_benchmark SOURCES memory_benchmark.cc DEPS afford::memory)
