@@ -448,6 +448,13 @@ void BlockStats(const float* b, const float* d, std::size_t n, std::uint32_t fir
   acc->above += above;
 }
 
+// Below these sizes a parallel region costs more than it saves (and on a
+// loaded machine a descheduled worker can stall the barrier for a whole
+// scheduler tick), so small primitives run serially.
+constexpr std::ptrdiff_t kMinParallelChunks = 16;   // extents: 16 × 256 contacts
+constexpr std::size_t kMinParallelBlocks = 16;      // pose stage: 16 × 2048 poses
+constexpr std::size_t kMinParallelPairs = 200000;   // pair stage
+
 int ThreadCount(int requested) {
   if (omp_in_parallel()) return 1;
   return requested > 0 ? requested : omp_get_max_threads();
@@ -612,7 +619,7 @@ void Evaluator::EvaluateInto(const geometry::Primitive& p, const sampling::Sampl
   {
     const std::size_t chunk = 256;
     const std::ptrdiff_t nchunks = std::ptrdiff_t((C + chunk - 1) / chunk);
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1 && nchunks > 1)
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1 && nchunks >= kMinParallelChunks)
     for (std::ptrdiff_t q = 0; q < nchunks; ++q) {
       const std::size_t c0 = std::size_t(q) * chunk, c1 = std::min(C, c0 + chunk);
       sampling::ComputeExtentsRange(p, s, robot_.beta_F, c0, c1, &out.extents);
@@ -834,7 +841,7 @@ struct PairStage {
     std::vector<std::size_t> chunk_pairs(nchunks, 0);
     const float up[3] = {float(opt.up[0]), float(opt.up[1]), float(opt.up[2])};
 
-#pragma omp parallel num_threads(threads) if (threads > 1 && nchunks > 1)
+#pragma omp parallel num_threads(threads) if (threads > 1 && count >= kMinParallelPairs)
     {
       static thread_local Workspace ws;
       ws.Reserve(prog.pair.num_slots, kNumPairInputs);
@@ -948,7 +955,7 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
   std::vector<int> topn(nb * P, 0);
   const float up[3] = {float(options_.up[0]), float(options_.up[1]), float(options_.up[2])};
   // Evaluate every block (composition + evidence) and collect statistics.
-#pragma omp parallel num_threads(threads) if (threads > 1)
+#pragma omp parallel num_threads(threads) if (threads > 1 && nb >= kMinParallelBlocks)
   {
     static thread_local Workspace ws;
     ws.Reserve(compute ? prog.pose.num_slots : 1, kNumPoseInputs);

@@ -63,7 +63,8 @@ TEST_F(Fixture, NodesAreTheCompositionOfTheirChildren) {
 }
 
 TEST_F(Fixture, SerialAndParallelResultsAreIdentical) {
-  const auto p = Board(1, 1.0, 0.5, 0.02);
+  // Large enough (≈ 150 k poses, ≈ 10⁶ pairs) that every stage runs in parallel.
+  const auto p = Board(1, 3.0, 2.0, 0.02);
   auto s = *sampling::Sample(p, {});
   EvaluationOptions o1, o2;
   o1.threads = 1;
