@@ -126,7 +126,9 @@ int EvalSynthetic(int argc, char** argv) {
   std::vector<std::string> sigma_args, strategy_args, k_args;
   long runs = 400, seed = 1, threads = 0;
   double eta = 1.0, alpha = -1, power = -1, gamma = -1, btop = -1;
-  bool quiet = false;
+  double fmix = -1, fcov = -1;
+  long fcand = -1, fsamples = -1;
+  bool quiet = false, pointwise = false;
   cli::Parser p("afford eval synthetic",
                 "The synthetic evidence-fusion experiments of thesis 7.1 (SPEC 8): random convex\n"
                 "ground truths (Algorithm 2), observations spread by a kernel and fused with\n"
@@ -148,6 +150,16 @@ int EvalSynthetic(int argc, char** argv) {
       .Number("--boundary-power", "P", "boundary strategy: uncertainty exponent (default 1)", &power)
       .Number("--boundary-gamma", "G", "boundary strategy: ambiguity exponent (default 2)", &gamma)
       .Number("--boundary-top", "F", "boundary strategy: draw among this top fraction (default 0: argmax)", &btop)
+      .Flag("--boundary-pointwise", "boundary strategy: do not pass the kernel width sigma to the "
+            "selection (plain pointwise S, the strategy before the kernel footprint)", &pointwise)
+      .Number("--footprint-mix", "L", "boundary strategy: weight of the kernel footprint G in "
+              "S^(1-L)*G^L (default 1)", &fmix)
+      .Integer("--footprint-candidates", "C", "boundary strategy: candidates (best by S) "
+               "scored by the footprint (default 64)", &fcand)
+      .Integer("--footprint-samples", "M", "boundary strategy: subsample size for the "
+               "footprint sums (default 2048)", &fsamples)
+      .Number("--footprint-min-coverage", "F", "boundary strategy: use the footprint only when "
+              "one kernel covers at least this fraction of the candidates (default 0.05)", &fcov)
       .Integer("--threads", "T", "worker threads (default: OpenMP's)", &threads)
       .Flag("--quiet", "no progress on stderr", &quiet)
       .Option("--out", "DIR", "output directory (created if missing)", &out_dir, true);
@@ -189,6 +201,19 @@ int EvalSynthetic(int argc, char** argv) {
   if (power >= -0.5) o.selection.boundary_power = power;
   if (gamma >= -0.5) o.selection.boundary_gamma = gamma;
   if (btop >= -0.5) o.selection.boundary_top_fraction = btop;
+  o.kernel_aware_selection = !pointwise;
+  if (fmix >= -0.5) o.selection.footprint_mix = fmix;
+  if (fcov >= -0.5) o.selection.footprint_min_coverage = fcov;
+  if (fcand >= 0) {
+    if (fcand < 1 || fcand > 100000000)
+      return cli::Fail("eval synthetic: --footprint-candidates must be in [1, 1e8]");
+    o.selection.footprint_candidates = static_cast<int>(fcand);
+  }
+  if (fsamples >= 0) {
+    if (fsamples < 1 || fsamples > 100000000)
+      return cli::Fail("eval synthetic: --footprint-samples must be in [1, 1e8]");
+    o.selection.footprint_samples = static_cast<int>(fsamples);
+  }
   if (Status s = o.Validate(); !s) return cli::Fail("eval synthetic: " + s.message());
 
   // The output directory must exist (or be creatable) and be writable before

@@ -55,6 +55,9 @@ int ValidateNext(int argc, char** argv) {
   selection::Options so;
   so.strategy = *strat;
   so.top_fraction = top_fraction;
+  // Candidate points are scaled so that the kernel δ is exp(−|Δ|²/2): σ = 1
+  // in those units, which turns on boundary's kernel-aware step.
+  so.kernel_sigma = 1.0;
   if (Status st = so.Validate(); !st) return cli::Fail("validate-next: " + st.message());
 
   memory::Memory::Options mo;

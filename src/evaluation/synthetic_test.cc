@@ -348,6 +348,30 @@ TEST(Run, FirstPickIsSharedByAllStrategies) {
   EXPECT_EQ(r->rows[0].f1, r->rows[2].f1);
 }
 
+// kernel_aware_selection hands each run's σ to `boundary` (its kernel
+// footprint variant); `paper` does not look at it.
+TEST(Run, KernelAwareSelectionChangesOnlyBoundary) {
+  Options o = Small(Experiment::kActive);
+  o.sigmas = {0.5};
+  o.strategies = {selection::Strategy::kPaper, selection::Strategy::kBoundary};
+  auto aware = RunExperiment(o);
+  o.kernel_aware_selection = false;
+  auto plain = RunExperiment(o);
+  ASSERT_TRUE(aware.ok() && plain.ok());
+  const Row* pa = FindRow(*aware, "paper", 0.5, 6);
+  const Row* pp = FindRow(*plain, "paper", 0.5, 6);
+  const Row* ba = FindRow(*aware, "boundary", 0.5, 6);
+  const Row* bp = FindRow(*plain, "boundary", 0.5, 6);
+  ASSERT_TRUE(pa && pp && ba && bp);
+  EXPECT_EQ(pa->f1, pp->f1);
+  EXPECT_NE(ba->f1, bp->f1);
+  // An explicit selection.kernel_sigma is kept when the run's σ is not passed.
+  o.selection.kernel_sigma = 0.5;
+  auto given = RunExperiment(o);
+  ASSERT_TRUE(given.ok());
+  EXPECT_EQ(FindRow(*given, "boundary", 0.5, 6)->f1, ba->f1);
+}
+
 TEST(Paired, DifferenceAndStandardError) {
   Row a, b;
   a.f1 = {0.9, 0.8, 0.7, 0.6};

@@ -39,6 +39,8 @@ Status Options::Validate() const {
     return Fail("boundary_gamma must be finite and > 0, got ", boundary_gamma);
   if (!(kernel_sigma >= 0.0 && std::isfinite(kernel_sigma)))
     return Fail("kernel_sigma must be finite and >= 0, got ", kernel_sigma);
+  if (!(footprint_min_coverage >= 0.0 && footprint_min_coverage <= 1.0))
+    return Fail("footprint_min_coverage must be in [0, 1], got ", footprint_min_coverage);
   if (!(footprint_mix >= 0.0 && footprint_mix <= 1.0))
     return Fail("footprint_mix must be in [0, 1], got ", footprint_mix);
   if (footprint_candidates < 1)
@@ -148,6 +150,26 @@ std::size_t FootprintChoice(const Options& o, const Candidates& c, Workspace& ws
   const float inv = static_cast<float>(1.0 / (2.0 * o.kernel_sigma * o.kernel_sigma));
   const float cutoff = 12.5f;  // beyond 5σ: exp(−12.5) ≈ 4e-6, negligible
   const double lambda = o.footprint_mix;
+  // Coverage of one kernel at the best pointwise candidate.
+  {
+    const float* x = p + ws.pool.front() * dim;
+    double mass = 0;
+    std::size_t count = 0;
+    for (std::size_t y = 0; y < n; y += stride, ++count) {
+      const float* py = p + y * dim;
+      float s2 = 0;
+      for (int j = 0; j < dim; ++j) {
+        const float t = x[j] - py[j];
+        s2 += t * t;
+      }
+      const float e = s2 * inv;
+      if (e < cutoff) mass += std::exp(-e);
+    }
+    if (mass < o.footprint_min_coverage * static_cast<double>(count)) {
+      *g_out = -1;
+      return DrawAtLeast(ws.score, ws.excluded, top, rng, pool_size);
+    }
+  }
   double best = -1;
   std::size_t best_i = ws.pool.front();
   double best_g = 0;
@@ -163,10 +185,7 @@ std::size_t FootprintChoice(const Options& o, const Candidates& c, Workspace& ws
       }
       const float e = s2 * inv;
       if (e < cutoff) {
-        const float w = BoundaryScoreF(c.b[y], c.d[y], static_cast<float>(o.footprint_alpha),
-                                       static_cast<float>(o.boundary_power),
-                                       static_cast<float>(o.boundary_gamma));
-        g += static_cast<double>(w) * std::exp(-e);
+        g += static_cast<double>(score[y]) * std::exp(-e);
       }
     }
     const double f = std::pow(static_cast<double>(score[ci]), 1.0 - lambda) * std::pow(g, lambda);

@@ -182,6 +182,102 @@ TEST(Boundary, VacuousBeliefGivesUniformFirstPick) {
   EXPECT_EQ(seen.size(), 50u);
 }
 
+TEST(Boundary, FootprintOptionsAreValidated) {
+  Options o;
+  o.kernel_sigma = -0.1;
+  EXPECT_FALSE(o.Validate().ok());
+  o = Options{};
+  o.footprint_mix = 1.5;
+  EXPECT_FALSE(o.Validate().ok());
+  o = Options{};
+  o.footprint_candidates = 0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = Options{};
+  o.footprint_samples = 0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = Options{};
+  o.footprint_min_coverage = -1;
+  EXPECT_FALSE(o.Validate().ok());
+  // kernel_sigma > 0 needs points.
+  std::vector<float> b(5, 0.0f), d(5, 0.0f);
+  o = Options{};
+  o.strategy = Strategy::kBoundary;
+  o.kernel_sigma = 1.0;
+  std::mt19937_64 rng(1);
+  auto r = SelectNext(o, Make(b, d), rng);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("points"), std::string::npos);
+}
+
+// 100 points on a line (spacing 1): an isolated balanced pose at 10 (S = 0.8)
+// and a band of slightly less uncertain balanced poses at 60..70 (S = 0.76);
+// elsewhere only positive evidence (S = 0.05).
+struct FootprintField {
+  std::vector<float> b = std::vector<float>(100, 0.5f), d = std::vector<float>(100, 0.0f),
+                     pts = std::vector<float>(100);
+  FootprintField() {
+    for (int i = 0; i < 100; ++i) pts[i] = static_cast<float>(i);
+    b[10] = d[10] = 0.1f;
+    for (int i = 60; i <= 70; ++i) b[i] = d[i] = 0.12f;
+  }
+  Candidates Get() const {
+    Candidates c = Make(b, d);
+    c.points = pts;
+    c.dim = 1;
+    return c;
+  }
+};
+
+TEST(Boundary, KernelFootprintPrefersWhereAKernelCoversMoreAmbiguity) {
+  FootprintField f;
+  Options o;
+  o.strategy = Strategy::kBoundary;
+  std::mt19937_64 rng(1);
+  auto pointwise = SelectNext(o, f.Get(), rng);  // kernel_sigma = 0: plain S
+  ASSERT_TRUE(pointwise.ok());
+  EXPECT_EQ(pointwise->index, 10u);
+  o.kernel_sigma = 5.0;  // one kernel covers ≈ 12% of the candidates
+  auto wide = SelectNext(o, f.Get(), rng);
+  ASSERT_TRUE(wide.ok()) << wide.message();
+  EXPECT_GE(wide->index, 62u);
+  EXPECT_LE(wide->index, 68u);
+  EXPECT_EQ(wide->pool, 64u);
+  EXPECT_NE(wide->reason.find("footprint"), std::string::npos);
+  // footprint_mix = 0 is the pointwise S again (within the pool).
+  o.footprint_mix = 0.0;
+  auto mix0 = SelectNext(o, f.Get(), rng);
+  ASSERT_TRUE(mix0.ok());
+  EXPECT_EQ(mix0->index, 10u);
+  // A kernel that covers less than footprint_min_coverage: plain S.
+  o.footprint_mix = 1.0;
+  o.footprint_min_coverage = 0.5;
+  auto narrow = SelectNext(o, f.Get(), rng);
+  ASSERT_TRUE(narrow.ok());
+  EXPECT_EQ(narrow->index, 10u);
+  EXPECT_EQ(narrow->reason.find("footprint"), std::string::npos);
+}
+
+TEST(Boundary, KernelFootprintKeepsTheVacuousFirstPickUniform) {
+  std::vector<float> b(50, 0.0f), d(50, 0.0f), pts(50);
+  for (int i = 0; i < 50; ++i) pts[i] = static_cast<float>(i);
+  Options o;
+  o.strategy = Strategy::kBoundary;
+  o.kernel_sigma = 10.0;
+  o.footprint_candidates = 8;
+  std::mt19937_64 rng(3);
+  std::set<std::size_t> seen;
+  for (int t = 0; t < 500; ++t) {
+    Candidates c = Make(b, d);
+    c.points = pts;
+    c.dim = 1;
+    auto r = SelectNext(o, c, rng);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->pool, 50u);
+    seen.insert(r->index);
+  }
+  EXPECT_EQ(seen.size(), 50u);
+}
+
 TEST(Spread, PicksTheFarthestUncertainPoint) {
   // Points on a line at 0..9; observed 0 and 3.
   std::vector<float> pts(10), b(10, 0.0f), d(10, 0.0f);

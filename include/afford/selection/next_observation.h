@@ -42,12 +42,38 @@
 //             Defaults α = 0.1, p = 1, γ = 2 (tuned on seed 1001, checked
 //             on seed 1002; reported results use seed 1; docs/SYNTHETIC.md).
 //
+//             Kernel footprint (when the caller passes the kernel width
+//             Options::kernel_sigma = σ > 0 and points): a wide kernel spreads
+//             one observation over many poses, so the best place is not the
+//             single most ambiguous pose but the one whose kernel covers the
+//             most uncertain-and-ambiguous poses. Among the
+//             `footprint_candidates` (64) best free candidates by S take the
+//             argmax of
+//               F(x) = S(x)^(1 − λ) · G(x)^λ,
+//               G(x) = Σ_y S(y) · exp(−|x − y|²/(2σ²))   (λ = footprint_mix = 1),
+//             y over every ⌊N/footprint_samples⌋-th candidate (2048 samples;
+//             terms beyond 5σ are dropped). G also discounts poses near
+//             earlier observations (S ≈ 0 there) and near the border of the
+//             sampled region (part of the kernel would fall outside it).
+//             The footprint is used only when the kernel is wide for the
+//             sampling: when one kernel at the best pointwise candidate covers
+//             at least `footprint_min_coverage` (5%) of the candidates,
+//             Σ_y δ / #samples; otherwise (narrow kernels, where the decision
+//             is a nearest-neighbour vote and G would only blur the boundary)
+//             the plain argmax of S. When the best S is tied among ≥ 64
+//             candidates (vacuous belief) the pick stays uniform among the
+//             tied ones. Distances are Euclidean on the given points: use
+//             [−1, 1]² coordinates or unit vectors (then the kernel
+//             exp(κ(r·r' − 1)), κ = 1/σ², is exactly exp(−|r − r'|²/(2σ²))),
+//             or a scaled pose in which the real kernel is ≈ exp(−|·|²/(2σ²)).
+//
 //   spread    Ours, geometric baseline: farthest-point sampling weighted by
 //             uncertainty, S(x) = u(x) · min_k |x − x_k| over the observed
 //             points x_k (Euclidean distance on the given points; with no
 //             observation yet, uniform). Needs points.
 //
 // Complexity: O(N) per call for paper (nth_element) and boundary,
+// + O(footprint_candidates · footprint_samples · D) with the kernel footprint,
 // O(N·|observed|·D) for spread. No allocation when a Workspace is reused.
 #pragma once
 
@@ -106,10 +132,13 @@ struct Options {
   // y over a fixed stride subsample of `footprint_samples` candidates
   // (observed ones included, their S is ≈ 0), λ = footprint_mix.
   double kernel_sigma = 0.0;
-  double footprint_mix = 0.5;
+  double footprint_mix = 1.0;
   int footprint_candidates = 64;
-  int footprint_samples = 4096;
-  double footprint_alpha = 0.1;  // TEMP
+  int footprint_samples = 2048;
+  // Use the footprint only for kernels that are wide for the sampling: when
+  // one kernel at the best pointwise candidate covers at least this fraction
+  // of the candidates (Σ_y δ(x, y) / #samples); below it, plain S.
+  double footprint_min_coverage = 0.05;
   // Build the human-readable reason string (turn off in hot loops).
   bool explain = true;
   // Says what is wrong, e.g. "top_fraction must be in (0, 1], got 0".
