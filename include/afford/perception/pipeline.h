@@ -1,0 +1,60 @@
+// afford/perception/pipeline.h — S1..S3 as one call: cloud in memory ->
+// segments and primitives, with per-stage timings. `afford detect`,
+// `afford eval segmentation` and `afford bench perception` all run this.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "afford/core/result.h"
+#include "afford/geometry/primitive.h"
+#include "afford/perception/cloud.h"
+#include "afford/perception/preprocess.h"
+#include "afford/perception/primitives.h"
+#include "afford/perception/segmentation.h"
+
+namespace afford::perception {
+
+struct PipelineOptions {
+  std::string name = "default";    // preset name (reports)
+  PreprocessOptions preprocess;
+  SegmentationOptions segmentation;
+  PrimitiveOptions primitives;
+  // World up vector. Unset ("auto"): the normal of the largest plane within
+  // 60° of the sensor's image-up direction (X_WS · (0,−1,0), the optical-frame
+  // convention of PCD/Kinect data), else image-up itself.
+  std::optional<Eigen::Vector3d> up;
+  // Labels of input points: each input point takes the segment and primitive
+  // of the processed point that stands for it (Frame::of_input).
+  int threads = 0;  // applied to every stage (0: all hardware threads)
+  Status Validate() const;
+};
+
+// Default options for organized clouds (fast path) and the thesis reference.
+PipelineOptions DefaultOptions();    // organized segmentation + fit (data/presets/default.json)
+PipelineOptions ThesisOptions();     // voxel 2 cm, k-NN normals, LCCP, Algorithm 1, 1 thread
+
+struct StageTimes {
+  double preprocess_ms = 0, segment_ms = 0, primitives_ms = 0;
+  double total_ms() const { return preprocess_ms + segment_ms + primitives_ms; }
+};
+
+struct Perception {
+  std::vector<geometry::Primitive> primitives;  // ids 1..n
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  std::vector<int> segment_of_point;    // (N input points) segment id or −1
+  std::vector<int> primitive_of_point;  // (N input points) index into primitives or −1
+  int segments = 0;
+  std::size_t processed_points = 0;
+  StageTimes times;
+};
+
+// Runs pre-processing, segmentation and primitive extraction. Falls back to
+// the "region" segmentation when "organized" is asked for an unorganized
+// cloud (or when a voxel grid is on); the fallback is reported in `note`.
+Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& options,
+                            std::string* note = nullptr);
+
+}  // namespace afford::perception

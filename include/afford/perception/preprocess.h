@@ -1,0 +1,56 @@
+// afford/perception/preprocess.h — pre-processing (crop box, voxel grid or
+// image-grid subsampling, normals): Cloud -> Frame, the processed points that
+// segmentation and primitive fitting work on.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "afford/core/result.h"
+#include "afford/perception/cloud.h"
+
+namespace afford::perception {
+
+// Processed points of one scene, all finite, world frame W.
+struct Frame {
+  std::vector<Eigen::Vector3f> points;   // (M) metres
+  std::vector<Eigen::Vector3f> normals;  // (M) unit, oriented towards the sensor; NaN if unknown
+  std::vector<int> of_input;             // (N input) processed point standing for each input
+                                         // point (its voxel / nearest grid cell), −1: dropped
+  // Image grid of the processed points (organized path only; 0 otherwise):
+  int grid_width = 0, grid_height = 0, grid_step = 0;
+  std::vector<int> grid;                 // (grid_width·grid_height) processed index or −1
+  Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();  // W
+  std::size_t size() const { return points.size(); }
+  bool on_grid() const { return grid_width > 0; }
+};
+
+enum class NormalMethod { kAuto, kIntegralImage, kKnn };
+std::string_view ToString(NormalMethod m);
+Result<NormalMethod> NormalMethodFromString(std::string_view s);
+
+struct PreprocessOptions {
+  // Crop box in W (metres); points outside are dropped. Unset: no crop.
+  std::optional<Eigen::AlignedBox3f> crop;
+  // Voxel grid leaf (m). 0 disables it. Default 2 cm as in thesis §7.4; the
+  // organized preset sets 0 and uses `grid_step` instead.
+  double voxel_leaf = 0.02;
+  // Organized clouds without a voxel grid: keep every grid_step-th row and
+  // column (1 = full resolution). Each dropped pixel maps to the nearest kept one.
+  int grid_step = 2;
+  // kAuto: integral images on the grid when the frame is on a grid, else k-NN.
+  NormalMethod normals = NormalMethod::kAuto;
+  int normal_window = 3;        // integral-image half window, in grid cells (≥ 1)
+  int knn = 16;                 // k-NN normals: neighbours (≥ 3)
+  double max_depth_change = 0.02;  // integral images: relative depth jump that ends a window
+  int threads = 0;              // 0: all hardware threads, 1: serial (same results)
+  Status Validate() const;
+};
+
+// Errors: an invalid option, or "no points left after cropping".
+Result<Frame> Preprocess(const Cloud& cloud, const PreprocessOptions& options);
+
+}  // namespace afford::perception

@@ -1,0 +1,74 @@
+// afford/perception/primitives.h — S3: segments -> geometric primitives.
+//
+// Methods:
+//   "fit"     (fast default) per smooth patch (or per segment without patches):
+//             least-squares plane, cylinder (axis from the normals' covariance,
+//             circle fit in the orthogonal plane) and sphere fits, the model with
+//             the best inlier count wins (planes preferred by `plane_preference`);
+//             a patch that no single model explains is split by RANSAC planes.
+//   "ransac"  thesis Algorithm 1: per segment, PCL SACSegmentation for plane,
+//             cylinder and sphere on the remaining points, keep the model with
+//             most inliers, split its inliers by Euclidean clustering, repeat
+//             while the remainder is within (tau_min, tau_max). Segments are
+//             processed in parallel, each with its own seed (deterministic).
+// Every primitive is built with geometry::MakePrimitive (descriptors: box,
+// circularity, orientation) and carries inliers (indices into Frame::points),
+// fit residual and its segment.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "afford/core/result.h"
+#include "afford/geometry/primitive.h"
+#include "afford/perception/preprocess.h"
+#include "afford/perception/segmentation.h"
+
+namespace afford::perception {
+
+enum class PrimitiveMethod { kFit, kRansac };
+std::string_view ToString(PrimitiveMethod m);
+Result<PrimitiveMethod> PrimitiveMethodFromString(std::string_view s);
+
+struct PrimitiveOptions {
+  PrimitiveMethod method = PrimitiveMethod::kFit;
+  // Inlier distance (m) at 1 m depth; grows with depth² (Kinect noise model):
+  // tol(z) = distance_threshold · max(1, z²).
+  double distance_threshold = 0.01;
+  double normal_weight = 0.02;     // ransac: SACSegmentationFromNormals normal distance weight
+  int max_iterations = 200;        // ransac iterations per model
+  int tau_min = 30;                // Algorithm 1: stop when |O| ≤ tau_min (points)
+  int tau_max = 1000000;           // Algorithm 1: process a segment only if |O| < tau_max
+  int min_inliers = 60;            // smallest primitive (points); 60 measured best on mOSD
+  double cluster_tolerance = 0.03; // Euclidean clustering of a model's inliers (m)
+  double plane_preference = 1.2;   // a plane wins unless another model has this × more inliers
+  double min_radius = 0.01, max_radius = 0.6;   // cylinders and spheres (m)
+  double max_cylinder_length = 3.0;             // m
+  bool fit_cylinders = true, fit_spheres = true;
+  // fit: points of a patch that are no model's inliers join the nearest of
+  // the patch's primitives when within assign_distance (m); 0 disables.
+  double assign_distance = 0.03;
+  unsigned seed = 1;
+  int threads = 0;
+  Status Validate() const;
+};
+
+struct PrimitiveSet {
+  std::vector<geometry::Primitive> primitives;  // ids 1..n in order
+  std::vector<int> label;                       // (M) index into primitives or −1 (inliers,
+                                                // plus assigned patch points for `fit`)
+  std::vector<int> group;                       // (primitives) patch (or segment) fitted from
+};
+
+// `up` is the world up vector used for the descriptors (orientation).
+Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& seg,
+                                       const PrimitiveOptions& options,
+                                       const Eigen::Vector3d& up);
+
+// Plane polygon helpers (exposed for tests). Boundary of 2-D points: a concave
+// hull from an occupancy raster of cell size `cell` (m), simplified; falls
+// back to the convex hull. Counter-clockwise, ≥ 3 vertices if the input spans an area.
+std::vector<Eigen::Vector2d> ConvexHull2D(std::vector<Eigen::Vector2d> pts);
+std::vector<Eigen::Vector2d> ConcaveHull2D(const std::vector<Eigen::Vector2d>& pts, double cell);
+
+}  // namespace afford::perception

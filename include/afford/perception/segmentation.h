@@ -1,0 +1,63 @@
+// afford/perception/segmentation.h — S2: processed points -> disjoint segments.
+//
+// Methods (selectable by name on the command line and in presets):
+//   "organized"  grid region growing into smooth patches (depth continuity +
+//                normal similarity on the image grid), patches merged into
+//                segments across convex boundaries (LCCP's criterion at patch
+//                level). Needs an organized cloud (Frame::on_grid()); the fast default.
+//   "lccp"       PCL supervoxels + LCCP with the sanity criterion, the thesis's
+//                reference (Stein et al. 2014).
+//   "region"     PCL region growing on normals and curvature.
+//   "euclidean"  PCL Euclidean cluster extraction.
+//   "none"       every point in one segment.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+#include "afford/core/result.h"
+#include "afford/perception/preprocess.h"
+
+namespace afford::perception {
+
+enum class SegmentationMethod { kOrganized, kLccp, kRegion, kEuclidean, kNone };
+std::string_view ToString(SegmentationMethod m);
+Result<SegmentationMethod> SegmentationMethodFromString(std::string_view s);
+
+struct SegmentationOptions {
+  SegmentationMethod method = SegmentationMethod::kOrganized;
+  // organized: neighbouring cells join a patch when their distance is below
+  // neighbor_distance · depth · grid_step (m per m of depth per cell) and their
+  // normals differ by less than neighbor_angle (rad).
+  double neighbor_distance = 0.012;
+  double neighbor_angle = 0.155;      // ≈ 8.9° (tuned on mOSD, see docs/results/perception.md)
+  int min_patch_cells = 20;           // smaller patches dissolve and are refilled
+  double convex_tolerance = 0.05;     // ≈ 3°: concave boundaries up to this count as convex
+  // lccp (PCL): supervoxel voxel/seed resolution (m) and weights.
+  double voxel_resolution = 0.02;     // ≥ the voxel-grid leaf (else points are lost)
+  double seed_resolution = 0.05;
+  double color_importance = 0.0, spatial_importance = 1.0, normal_importance = 4.0;
+  double concavity_tolerance_deg = 10.0;
+  bool sanity_criterion = true;
+  int min_segment_size = 3;           // supervoxels (lccp) or points (others)
+  // region (PCL): smoothness (rad), curvature threshold, neighbours.
+  double smoothness = 0.14;
+  double curvature = 0.05;
+  int region_neighbors = 16;
+  // euclidean (PCL): cluster tolerance (m).
+  double cluster_tolerance = 0.03;
+  int threads = 0;
+  Status Validate() const;
+};
+
+struct Segmentation {
+  std::vector<int> segment;  // (M) segment id ≥ 0 or −1 (unassigned)
+  std::vector<int> patch;    // (M) smooth patch id or −1; empty when the method has none
+  int segments = 0;          // number of segment ids
+  int patches = 0;
+};
+
+// Errors: "organized" on a frame without a grid; invalid options.
+Result<Segmentation> Segment(const Frame& frame, const SegmentationOptions& options);
+
+}  // namespace afford::perception

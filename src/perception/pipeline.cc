@@ -1,0 +1,149 @@
+// pipeline.cc — S1..S3 in one call, timed per stage.
+#include "afford/perception/pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "organized.h"
+
+namespace afford::perception {
+namespace {
+double Ms(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+}  // namespace
+
+Status PipelineOptions::Validate() const {
+  if (Status s = preprocess.Validate(); !s) return s;
+  if (Status s = segmentation.Validate(); !s) return s;
+  if (Status s = primitives.Validate(); !s) return s;
+  if (up && (!up->allFinite() || up->norm() < 1e-9)) return Fail("up: expected a non-zero vector");
+  if (threads < 0) return Fail("threads: expected >= 0");
+  return {};
+}
+
+PipelineOptions DefaultOptions() {
+  PipelineOptions o;
+  o.name = "default";
+  o.preprocess.voxel_leaf = 0;
+  o.preprocess.grid_step = 2;
+  o.preprocess.normals = NormalMethod::kAuto;
+  o.segmentation.method = SegmentationMethod::kOrganized;
+  o.primitives.method = PrimitiveMethod::kFit;
+  return o;
+}
+
+PipelineOptions ThesisOptions() {
+  PipelineOptions o;
+  o.name = "thesis";
+  o.preprocess.voxel_leaf = 0.02;
+  o.preprocess.normals = NormalMethod::kKnn;
+  // LCCP is the thesis's reference, but PCL 1.13's supervoxels abort in this
+  // build (segmentation.cc); PCL region growing is the thesis's documented
+  // alternative ("region growing ... can be configured", §3.1).
+  o.segmentation.method = SegmentationMethod::kRegion;
+  o.segmentation.min_segment_size = 10;
+  o.primitives.method = PrimitiveMethod::kRansac;
+  o.primitives.distance_threshold = 0.01;
+  o.primitives.min_inliers = 10;
+  o.primitives.tau_min = 10;
+  o.threads = 1;
+  return o;
+}
+
+Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::string* note) {
+  if (Status s = in.Validate(); !s) return s.error();
+  PipelineOptions o = in;
+  if (o.threads > 0) {
+    o.preprocess.threads = o.segmentation.threads = o.primitives.threads = o.threads;
+  }
+  if (o.segmentation.method == SegmentationMethod::kOrganized &&
+      !(cloud.organized() && o.preprocess.voxel_leaf == 0)) {
+    o.segmentation.method = SegmentationMethod::kRegion;
+    if (note) *note = "segmentation 'organized' needs an organized cloud without voxel grid; used 'region'";
+  }
+  using Clock = std::chrono::steady_clock;
+  Perception out;
+  auto t0 = Clock::now();
+  auto frame = Preprocess(cloud, o.preprocess);
+  if (!frame.ok()) return frame.error();
+  auto t1 = Clock::now();
+  auto seg = Segment(*frame, o.segmentation);
+  if (!seg.ok()) return seg.error();
+  auto t2 = Clock::now();
+
+  // World up: the largest near-horizontal segment's mean normal (see header).
+  Eigen::Vector3d up;
+  if (o.up) {
+    up = o.up->normalized();
+  } else {
+    const Eigen::Vector3d prior = cloud.X_WS.R * Eigen::Vector3d(0, -1, 0);
+    const auto& lab = seg->patch.empty() ? seg->segment : seg->patch;
+    const int groups = seg->patch.empty() ? seg->segments : seg->patches;
+    std::vector<Eigen::Vector3d> sum(std::max(groups, 0), Eigen::Vector3d::Zero());
+    std::vector<int> count(sum.size(), 0);
+    for (std::size_t i = 0; i < lab.size(); ++i) {
+      if (lab[i] < 0 || !frame->normals[i].allFinite()) continue;
+      sum[lab[i]] += frame->normals[i].cast<double>();
+      count[lab[i]] += 1;
+    }
+    up = prior;
+    int best = 0;
+    for (std::size_t g = 0; g < sum.size(); ++g) {
+      if (count[g] <= best) continue;
+      const double len = sum[g].norm();
+      if (len < 0.9 * count[g]) continue;  // not planar enough
+      Eigen::Vector3d n = sum[g] / len;
+      if (n.dot(prior) < std::cos(60.0 * M_PI / 180)) continue;
+      best = count[g];
+      up = n;
+    }
+  }
+  out.up = up;
+  auto prims = ExtractPrimitives(*frame, *seg, o.primitives, up);
+  if (!prims.ok()) return prims.error();
+  auto t3 = Clock::now();
+
+  // Organized path: segments are re-derived from the primitives (a patch that
+  // leaked over an edge is split by the fit; convex merging then sees faces).
+  std::vector<int> segment = std::move(seg->segment);
+  int segments = seg->segments;
+  if (o.segmentation.method == SegmentationMethod::kOrganized && !prims->primitives.empty()) {
+    std::vector<Eigen::Vector3f> normal(prims->primitives.size(),
+                                        Eigen::Vector3f::Constant(std::nanf("")));
+    for (std::size_t k = 0; k < prims->primitives.size(); ++k)
+      if (const auto* pl = prims->primitives[k].plane()) normal[k] = pl->normal.cast<float>();
+    if (std::getenv("AFFORD_DEBUG_VOTES"))
+      for (std::size_t k = 0; k < prims->primitives.size(); ++k) {
+        const auto& q = prims->primitives[k];
+        std::fprintf(stderr, "prim %zu type %d n %.2f %.2f %.2f inl %zu c %.2f %.2f %.2f\n", k, (int)q.type(),
+                     normal[k].x(), normal[k].y(), normal[k].z(), q.inliers.size(), q.box.center.x(), q.box.center.y(), q.box.center.z());
+      }
+    segment = internal::RefineSegments(*frame, prims->label, static_cast<int>(prims->primitives.size()),
+                                       prims->group, &normal, o.segmentation, &segments);
+    for (auto& p : prims->primitives)
+      if (!p.inliers.empty()) p.fit.segment_id = segment[p.inliers[0]];
+  }
+  auto t4 = Clock::now();
+  const std::size_t n = cloud.size();
+  out.segment_of_point.assign(n, -1);
+  out.primitive_of_point.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int k = frame->of_input[i];
+    if (k < 0) continue;
+    out.segment_of_point[i] = segment[k];
+    out.primitive_of_point[i] = prims->label[k];
+  }
+  out.primitives = std::move(prims->primitives);
+  out.segments = segments;
+  out.processed_points = frame->size();
+  out.times.preprocess_ms = Ms(t0, t1);
+  out.times.segment_ms = Ms(t1, t2);
+  out.times.primitives_ms = Ms(t2, t3);
+  out.times.segment_ms += Ms(t3, t4);
+  return out;
+}
+
+}  // namespace afford::perception

@@ -1,0 +1,282 @@
+// Tests of pre-processing, segmentation and primitive extraction on rendered
+// synthetic scenes (a box on a table seen by a pinhole camera), of the
+// serial/parallel determinism, of presets and of registration.
+#include "afford/perception/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "afford/perception/metrics.h"
+#include "afford/perception/preset.h"
+#include "afford/perception/registration.h"
+
+namespace afford::perception {
+namespace {
+
+// Camera at the origin, optical frame (x right, y down, z forward), 640×480,
+// f = 570 px (Kinect-like), pitched down by 30° against the scene frame S (y down, z ahead).
+// In S: table: plane y = 0.6 for z in [0.4, 1.8]; box on it:
+// x ∈ [−0.1, 0.1], y ∈ [0.45, 0.6], z ∈ [0.9, 1.1] (label 20); optionally a
+// cylinder (label 30) of radius 0.04 standing on the table at x = 0.3, z = 1.0.
+// The cloud is in the camera frame; world up in it is kUp.
+constexpr double kPitch = 30.0 * M_PI / 180;
+const Eigen::Vector3d kUp(0, -std::cos(kPitch), -std::sin(kPitch));
+Cloud RenderScene(bool cylinder, unsigned seed) {
+  Cloud c;
+  c.width = 640;
+  c.height = 480;
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0.f, 0.0007f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      const Eigen::Vector3f dc((u - 320) / 570.f, (v - 240) / 570.f, 1.f);
+      const float ca = std::cos(float(kPitch)), sa = std::sin(float(kPitch));
+      const Eigen::Vector3f d(dc.x(), dc.y() * ca + sa, -dc.y() * sa + ca);  // ray in S
+      float best = 1e9f;
+      int label = 0;
+      if (d.y() > 0) {
+        const float t = 0.6f / d.y();
+        const Eigen::Vector3f p = t * d;
+        if (p.z() > 0.4f && p.z() < 1.8f && std::abs(p.x()) < 0.8f) { best = t; label = 1; }
+      }
+      // Box: slab test.
+      float t0 = 0, t1 = 1e9f;
+      const float lo[3] = {-0.1f, 0.45f, 0.9f}, hi[3] = {0.1f, 0.6f, 1.1f};
+      bool hit = true;
+      for (int a = 0; a < 3; ++a) {
+        float ta = (lo[a]) / d[a], tb = (hi[a]) / d[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) { hit = false; break; }
+      }
+      if (hit && t0 < best) { best = t0; label = 20; }
+      if (cylinder) {
+        // (x − 0.3)² + (z − 1)² = 0.04², y ∈ [0.4, 0.6].
+        const float a = d.x() * d.x() + d.z() * d.z();
+        const float b = -2 * (0.3f * d.x() + 1.0f * d.z());
+        const float cc = 0.3f * 0.3f + 1.0f - 0.04f * 0.04f;
+        const float disc = b * b - 4 * a * cc;
+        if (disc > 0) {
+          const float t = (-b - std::sqrt(disc)) / (2 * a);
+          const float y = t * d.y();
+          if (y > 0.4f && y < 0.6f && t < best) { best = t; label = 30; }
+        }
+      }
+      if (label == 0) {
+        c.points.emplace_back(nan, nan, nan);
+        ++c.dropped;
+      } else {
+        c.points.push_back(best * dc * (1.f + noise(rng)));
+      }
+      c.labels.push_back(label);
+    }
+  }
+  return c;
+}
+
+std::vector<std::uint8_t> Finite(const Cloud& c) {
+  std::vector<std::uint8_t> f(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) f[i] = c.valid(i);
+  return f;
+}
+
+TEST(PipelineTest, DefaultFindsTableAndBoxFaces) {
+  const Cloud c = RenderScene(false, 1);
+  auto p = Perceive(c, DefaultOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  // Up is the table normal.
+  EXPECT_GT(p->up.dot(kUp), 0.99);
+  int horizontal_big = 0, vertical = 0;
+  for (const auto& q : p->primitives) {
+    ASSERT_EQ(q.type(), geometry::PrimitiveType::kPlane);
+    const auto* pl = q.plane();
+    const double cosu = std::abs(pl->normal.dot(p->up));
+    if (cosu > 0.97 && q.fit.inlier_count > 5000) ++horizontal_big;
+    if (cosu < 0.2) ++vertical;
+    EXPECT_LT(q.fit.residual_rms, 0.005);
+  }
+  EXPECT_EQ(horizontal_big, 1);  // the table
+  EXPECT_GE(vertical, 1);        // the box front
+  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  EXPECT_GT(s.wov, 0.95);
+  EXPECT_GT(s.wov_objects, 0.85);
+  EXPECT_EQ(s.under_segmented, 0);
+}
+
+TEST(PipelineTest, FitsTheCylinder) {
+  const Cloud c = RenderScene(true, 2);
+  auto p = Perceive(c, DefaultOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  int cylinders = 0;
+  for (const auto& q : p->primitives) {
+    if (const auto* cy = q.cylinder()) {
+      ++cylinders;
+      EXPECT_NEAR(cy->radius, 0.04, 0.01);
+      EXPECT_GT(std::abs(cy->axis.dot(kUp)), 0.95);  // standing
+      EXPECT_GT(cy->length, 0.1);
+      EXPECT_LT(cy->length, 0.25);
+    }
+  }
+  EXPECT_LE(cylinders, 1);  // at 1 m a 4 cm cylinder is often within the plane tolerance
+  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  EXPECT_EQ(s.objects_matched, 2);
+}
+
+TEST(PipelineTest, SerialAndParallelGiveIdenticalResults) {
+  const Cloud c = RenderScene(true, 3);
+  for (PipelineOptions o : {DefaultOptions(), ThesisOptions()}) {
+    o.threads = 1;
+    auto a = Perceive(c, o);
+    o.threads = 2;
+    auto b = Perceive(c, o);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a->segment_of_point, b->segment_of_point) << o.name;
+    EXPECT_EQ(a->primitive_of_point, b->primitive_of_point) << o.name;
+    ASSERT_EQ(a->primitives.size(), b->primitives.size());
+    for (std::size_t k = 0; k < a->primitives.size(); ++k)
+      EXPECT_EQ(a->primitives[k].box.center, b->primitives[k].box.center);
+  }
+}
+
+TEST(PipelineTest, EverySegmentationMethodRuns) {
+  const Cloud c = RenderScene(true, 4);
+  {
+    // LCCP is opt-in (PCL 1.13 aborts in SupervoxelClustering): a clear error, no crash.
+    PipelineOptions o = ThesisOptions();
+    o.segmentation.method = SegmentationMethod::kLccp;
+    if (!std::getenv("AFFORD_ALLOW_LCCP")) {
+      auto p = Perceive(c, o);
+      ASSERT_FALSE(p.ok());
+      EXPECT_NE(p.message().find("lccp"), std::string::npos);
+    }
+  }
+  for (const char* m : {"organized", "region", "euclidean", "none"}) {
+    PipelineOptions o = DefaultOptions();
+    o.segmentation.method = *SegmentationMethodFromString(m);
+    if (o.segmentation.method != SegmentationMethod::kOrganized) o.preprocess.voxel_leaf = 0.02;
+    for (auto pm : {PrimitiveMethod::kFit, PrimitiveMethod::kRansac}) {
+      o.primitives.method = pm;
+      o.primitives.min_inliers = 10;
+      auto p = Perceive(c, o);
+      ASSERT_TRUE(p.ok()) << m << ": " << p.message();
+      EXPECT_GE(p->primitives.size(), 2u) << m << " " << ToString(pm);
+      auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+      EXPECT_GT(s.primitive_coverage, 0.3) << m << " " << ToString(pm);
+    }
+  }
+}
+
+TEST(PipelineTest, ThesisReferenceFindsTableAndBox) {
+  const Cloud c = RenderScene(false, 5);
+  auto p = Perceive(c, ThesisOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  EXPECT_GT(s.wov, 0.85);
+}
+
+TEST(PipelineTest, UnorganizedInputFallsBackFromOrganized) {
+  Cloud c = RenderScene(false, 6);
+  c.width = static_cast<int>(c.size());
+  c.height = 1;
+  std::string note;
+  auto p = Perceive(c, DefaultOptions(), &note);
+  ASSERT_TRUE(p.ok()) << p.message();
+  EXPECT_NE(note.find("region"), std::string::npos);
+  EXPECT_GE(p->primitives.size(), 2u);
+}
+
+TEST(PipelineTest, CropBoxRemovesPoints) {
+  const Cloud c = RenderScene(false, 7);
+  PipelineOptions o = DefaultOptions();
+  o.preprocess.crop = Eigen::AlignedBox3f(Eigen::Vector3f(-1, -1, 0), Eigen::Vector3f(1, 1, 1.2f));
+  auto p = Perceive(c, o);
+  ASSERT_TRUE(p.ok());
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c.valid(i) && c.points[i].z() > 1.21f) EXPECT_EQ(p->segment_of_point[i], -1);
+  o.preprocess.crop = Eigen::AlignedBox3f(Eigen::Vector3f(5, 5, 5), Eigen::Vector3f(6, 6, 6));
+  EXPECT_FALSE(Perceive(c, o).ok());
+}
+
+TEST(PipelineTest, OptionsAreValidated) {
+  PipelineOptions o = DefaultOptions();
+  o.preprocess.grid_step = 0;
+  EXPECT_FALSE(o.Validate().ok());
+  o = DefaultOptions();
+  o.primitives.min_radius = -1;
+  EXPECT_FALSE(o.Validate().ok());
+  o = DefaultOptions();
+  o.segmentation.seed_resolution = 0.001;
+  EXPECT_FALSE(o.Validate().ok());
+}
+
+TEST(PresetTest, ShippedPresetsParseAndUnknownKeysFail) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(AFFORD_DATA_DIR) + "/presets")) {
+    auto p = LoadPreset(e.path().string());
+    ASSERT_TRUE(p.ok()) << p.message();
+    ++n;
+    // Round trip through JSON keeps the options.
+    auto q = ParsePreset(PresetToJson(*p), "roundtrip");
+    ASSERT_TRUE(q.ok()) << q.message();
+    EXPECT_EQ(PresetToJson(*p), PresetToJson(*q));
+  }
+  EXPECT_GE(n, 2);
+  EXPECT_FALSE(ParsePreset(R"({"schema": "afford.preset/1", "segmentation": {"methd": "lccp"}})", "x").ok());
+  EXPECT_FALSE(ParsePreset(R"({"schema": "afford.preset/2"})", "x").ok());
+  EXPECT_FALSE(ParsePreset(R"({"schema": "afford.preset/1", "segmentation": {"method": "magic"}})", "x").ok());
+  auto ok = ParsePreset(R"({"schema": "afford.preset/1", "segmentation": {"method": "lccp"}})", "x");
+  ASSERT_TRUE(ok.ok());
+  EXPECT_EQ(ok->segmentation.method, SegmentationMethod::kLccp);
+  EXPECT_TRUE(LoadPresetByName("default").ok());
+  EXPECT_TRUE(LoadPresetByName("thesis").ok());
+  EXPECT_FALSE(LoadPresetByName("nonexistent").ok());
+}
+
+TEST(RegistrationTest, MergesPosedCloudsAndRefinesWithIcp) {
+  Cloud full = RenderScene(false, 8);
+  Cloud a;  // every 7th point: ICP on 300k points would dominate the test time
+  for (std::size_t i = 0; i < full.size(); i += 7) a.points.push_back(full.points[i]);
+  a.width = static_cast<int>(a.points.size());
+  a.height = 1;
+  for (const auto& p : a.points) a.dropped += !p.allFinite();
+  Cloud b = a;
+  // b: the same scene, shifted by 1 cm along the table normal (a pose error
+  // ICP should remove; along the table the plane would let it slide).
+  const Eigen::Vector3f shift = 0.01f * kUp.cast<float>();
+  for (auto& p : b.points)
+    if (p.allFinite()) p += shift;
+  RegistrationOptions o;
+  o.icp = true;
+  o.dedup_leaf = 0.005;
+  std::vector<RigidPose> refined;
+  auto m = Register({a, b}, o, &refined);
+  ASSERT_TRUE(m.ok()) << m.message();
+  EXPECT_FALSE(m->organized());
+  EXPECT_LT(m->size(), a.finite() + b.finite());  // duplicates removed
+  ASSERT_EQ(refined.size(), 2u);
+  EXPECT_NEAR(refined[1].t.dot(kUp), -0.01, 0.004);
+  // Pose list files.
+  const auto dir = std::filesystem::temp_directory_path() / "afford_reg_test";
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(SavePcd(a, (dir / "a.pcd").string(), "binary").ok());
+  std::ofstream((dir / "poses.json").string())
+      << R"({"schema": "afford.poses/1", "clouds": [{"file": "a.pcd", "pose": [0,0,0,1,0,0,0]}, {"file": "a.pcd"}]})";
+  auto list = LoadPoseList((dir / "poses.json").string());
+  ASSERT_TRUE(list.ok()) << list.message();
+  ASSERT_EQ(list->size(), 2u);
+  EXPECT_TRUE((*list)[0].pose.has_value());
+  EXPECT_FALSE((*list)[1].pose.has_value());
+  std::ofstream((dir / "bad.json").string()) << R"({"schema": "afford.poses/1", "clouds": [{"pose": [1]}]})";
+  EXPECT_FALSE(LoadPoseList((dir / "bad.json").string()).ok());
+}
+
+}  // namespace
+}  // namespace afford::perception

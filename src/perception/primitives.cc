@@ -1,0 +1,704 @@
+// primitives.cc — S3: least-squares model fitting per patch ("fit") and the
+// thesis's Algorithm 1 with PCL's SACSegmentation ("ransac").
+#include "afford/perception/primitives.h"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/surface/concave_hull.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "organized.h"
+
+namespace afford::perception {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+std::string_view ToString(PrimitiveMethod m) { return m == PrimitiveMethod::kFit ? "fit" : "ransac"; }
+
+Result<PrimitiveMethod> PrimitiveMethodFromString(std::string_view s) {
+  if (s == "fit") return PrimitiveMethod::kFit;
+  if (s == "ransac" || s == "algorithm1") return PrimitiveMethod::kRansac;
+  return Fail("primitives '", s, "': expected fit or ransac");
+}
+
+Status PrimitiveOptions::Validate() const {
+  auto pos = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!pos(distance_threshold)) return Fail("primitives.distance_threshold: expected > 0");
+  if (!(normal_weight >= 0 && normal_weight <= 1)) return Fail("primitives.normal_weight: expected [0, 1]");
+  if (max_iterations < 1) return Fail("primitives.max_iterations: expected >= 1");
+  if (tau_min < 3 || tau_max <= tau_min) return Fail("primitives.tau_min/tau_max: expected 3 <= tau_min < tau_max");
+  if (min_inliers < 3) return Fail("primitives.min_inliers: expected >= 3");
+  if (!pos(cluster_tolerance)) return Fail("primitives.cluster_tolerance: expected > 0");
+  if (!(plane_preference >= 1)) return Fail("primitives.plane_preference: expected >= 1");
+  if (!pos(min_radius) || max_radius <= min_radius) return Fail("primitives.min_radius/max_radius: expected 0 < min < max");
+  if (!pos(max_cylinder_length)) return Fail("primitives.max_cylinder_length: expected > 0");
+  return {};
+}
+
+// ---------------------------------------------------------------- hulls
+std::vector<Vec2> ConvexHull2D(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Vec2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+namespace {
+
+double SignedArea(const std::vector<Vec2>& poly) {
+  double a = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& p = poly[i];
+    const Vec2& q = poly[(i + 1) % poly.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+bool SegmentsCross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+    const double v = (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+    return (v > 1e-15) - (v < -1e-15);
+  };
+  return orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0;
+}
+
+bool IsSimple(const std::vector<Vec2>& poly) {
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      if (SegmentsCross(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n])) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
+  std::vector<Vec2> convex = ConvexHull2D(pts);
+  if (pts.size() < 8 || convex.size() < 3) return convex;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+  // At most ~600 points: the hull of a subsample is enough for a boundary.
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 600);
+  for (std::size_t i = 0; i < pts.size(); i += stride)
+    pc->push_back(pcl::PointXYZ(static_cast<float>(pts[i].x()), static_cast<float>(pts[i].y()), 0.f));
+  pcl::ConcaveHull<pcl::PointXYZ> ch;
+  ch.setInputCloud(pc);
+  ch.setAlpha(alpha);
+  ch.setDimension(2);
+  pcl::PointCloud<pcl::PointXYZ> hull;
+  std::vector<pcl::Vertices> polys;
+  try {
+    ch.reconstruct(hull, polys);
+  } catch (...) {
+    return convex;
+  }
+  std::vector<Vec2> best;
+  double best_area = 0;
+  for (const auto& v : polys) {
+    std::vector<Vec2> poly;
+    for (auto idx : v.vertices) poly.emplace_back(hull[idx].x, hull[idx].y);
+    if (poly.size() >= 2 && poly.front() == poly.back()) poly.pop_back();
+    const double a = std::abs(SignedArea(poly));
+    if (poly.size() >= 3 && a > best_area) { best_area = a; best = std::move(poly); }
+  }
+  // A hull that lost most of the area, or is not simple, is worse than the convex one.
+  if (best.size() < 3 || best_area < 0.5 * std::abs(SignedArea(convex)) || best.size() > 400 ||
+      !IsSimple(best))
+    return convex;
+  if (SignedArea(best) < 0) std::reverse(best.begin(), best.end());
+  return best;
+}
+
+namespace {
+
+// ---------------------------------------------------------------- models
+struct Model {
+  geometry::PrimitiveType type = geometry::PrimitiveType::kPlane;
+  Vec3 n = Vec3::UnitZ(), c = Vec3::Zero(), a = Vec3::UnitZ();  // plane normal / centre|point / axis
+  double d = 0, r = 0;                                            // plane offset n·p = d; radius
+};
+
+double Distance(const Model& m, const Vec3& p) {
+  switch (m.type) {
+    case geometry::PrimitiveType::kPlane: return m.n.dot(p) - m.d;
+    case geometry::PrimitiveType::kCylinder: {
+      const Vec3 v = p - m.c;
+      return (v - v.dot(m.a) * m.a).norm() - m.r;
+    }
+    case geometry::PrimitiveType::kSphere: return (p - m.c).norm() - m.r;
+  }
+  return 1e9;
+}
+
+struct Context {
+  const Frame& f;
+  const PrimitiveOptions& o;
+  Vec3 eye;
+  double Tol(int i) const {
+    const double z = (f.points[i].cast<double>() - eye).norm();
+    return o.distance_threshold * std::max(1.0, z * z);
+  }
+};
+
+bool FitPlane(const Context& cx, const std::vector<int>& idx, Model* m) {
+  if (idx.size() < 3) return false;
+  Vec3 mean = Vec3::Zero();
+  for (int i : idx) mean += cx.f.points[i].cast<double>();
+  mean /= static_cast<double>(idx.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int i : idx) {
+    const Vec3 v = cx.f.points[i].cast<double>() - mean;
+    C.noalias() += v * v.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C);
+  Vec3 n = es.eigenvectors().col(0).normalized();
+  if (!n.allFinite()) return false;
+  if (n.dot(cx.eye - mean) < 0) n = -n;
+  m->type = geometry::PrimitiveType::kPlane;
+  m->n = n;
+  m->c = mean;
+  m->d = n.dot(mean);
+  return true;
+}
+
+// Cylinder: axis ⟂ to the normals (smallest eigenvector of Σ n nᵀ), then an
+// algebraic circle fit of the points projected along the axis.
+bool FitCylinder(const Context& cx, const std::vector<int>& idx, Model* m) {
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+  int cnt = 0;
+  for (int i : idx) {
+    const Eigen::Vector3f& nf = cx.f.normals[i];
+    if (!nf.allFinite()) continue;
+    const Vec3 n = nf.cast<double>();
+    N.noalias() += n * n.transpose();
+    ++cnt;
+  }
+  if (cnt < 10) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(N);
+  const Vec3 a = es.eigenvectors().col(0).normalized();
+  Vec3 e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Vec3 b = Vec3::Zero();
+  Vec3 origin = cx.f.points[idx[0]].cast<double>();
+  for (int i : idx) {
+    const Vec3 q = cx.f.points[i].cast<double>() - origin;
+    const double u = q.dot(e1), v = q.dot(e2);
+    const Vec3 row(u, v, 1);
+    A.noalias() += row * row.transpose();
+    b += row * (-(u * u + v * v));
+  }
+  const Vec3 s = A.ldlt().solve(b);
+  const double cu = -s[0] / 2, cv = -s[1] / 2;
+  const double r2 = cu * cu + cv * cv - s[2];
+  if (!(r2 > 0) || !s.allFinite()) return false;
+  const double r = std::sqrt(r2);
+  if (r < cx.o.min_radius || r > cx.o.max_radius) return false;
+  m->type = geometry::PrimitiveType::kCylinder;
+  m->a = a;
+  m->c = origin + cu * e1 + cv * e2;
+  m->r = r;
+  return true;
+}
+
+bool FitSphere(const Context& cx, const std::vector<int>& idx, Model* m) {
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d b = Eigen::Vector4d::Zero();
+  const Vec3 origin = cx.f.points[idx[0]].cast<double>();
+  for (int i : idx) {
+    const Vec3 q = cx.f.points[i].cast<double>() - origin;
+    const Eigen::Vector4d row(q.x(), q.y(), q.z(), 1);
+    A.noalias() += row * row.transpose();
+    b += row * (-q.squaredNorm());
+  }
+  const Eigen::Vector4d s = A.ldlt().solve(b);
+  if (!s.allFinite()) return false;
+  const Vec3 c = -0.5 * s.head<3>();
+  const double r2 = c.squaredNorm() - s[3];
+  if (!(r2 > 0)) return false;
+  const double r = std::sqrt(r2);
+  if (r < cx.o.min_radius || r > cx.o.max_radius) return false;
+  m->type = geometry::PrimitiveType::kSphere;
+  m->c = origin + c;
+  m->r = r;
+  return true;
+}
+
+void Inliers(const Context& cx, const Model& m, const std::vector<int>& idx, std::vector<int>* in,
+             double* rms) {
+  in->clear();
+  double ss = 0;
+  for (int i : idx) {
+    const double e = Distance(m, cx.f.points[i].cast<double>());
+    if (std::abs(e) < cx.Tol(i)) {
+      in->push_back(i);
+      ss += e * e;
+    }
+  }
+  *rms = in->empty() ? 0 : std::sqrt(ss / static_cast<double>(in->size()));
+}
+
+// One fitted model with its inliers, before conversion to a Primitive.
+struct Fitted {
+  Model m;
+  std::vector<int> inliers;
+  double rms = 0;
+  int segment = -1;
+};
+
+// Builds the Primitive (descriptors via MakePrimitive); false if degenerate.
+bool ToPrimitive(const Context& cx, const Fitted& ft, const Vec3& up, bool concave,
+                 geometry::Primitive* out) {
+  const auto& P = cx.f.points;
+  geometry::Shape shape;
+  switch (ft.m.type) {
+    case geometry::PrimitiveType::kPlane: {
+      geometry::Plane pl;
+      pl.normal = ft.m.n;
+      pl.offset = ft.m.d;
+      const Vec3 e1 = ft.m.n.unitOrthogonal(), e2 = ft.m.n.cross(e1);
+      const Vec3 o = ft.m.n * ft.m.d;
+      std::vector<Vec2> uv;
+      uv.reserve(ft.inliers.size());
+      for (int i : ft.inliers) {
+        const Vec3 q = P[i].cast<double>() - o;
+        uv.emplace_back(q.dot(e1), q.dot(e2));
+      }
+      std::vector<Vec2> hull = concave ? ConcaveHull2D(uv, 0.05) : ConvexHull2D(uv);
+      if (hull.size() < 3) return false;
+      for (const Vec2& h : hull) pl.polygon.push_back(o + h.x() * e1 + h.y() * e2);
+      pl.thickness = std::max(0.004, 4 * ft.rms);
+      shape = std::move(pl);
+      break;
+    }
+    case geometry::PrimitiveType::kCylinder: {
+      double lo = 1e18, hi = -1e18;
+      for (int i : ft.inliers) {
+        const double t = (P[i].cast<double>() - ft.m.c).dot(ft.m.a);
+        lo = std::min(lo, t);
+        hi = std::max(hi, t);
+      }
+      const double len = hi - lo;
+      if (!(len > 0.005) || len > cx.o.max_cylinder_length) return false;
+      geometry::Cylinder cy;
+      cy.axis = ft.m.a;
+      cy.point = ft.m.c + 0.5 * (lo + hi) * ft.m.a;
+      cy.radius = ft.m.r;
+      cy.length = len;
+      shape = cy;
+      break;
+    }
+    case geometry::PrimitiveType::kSphere: {
+      geometry::Sphere sp;
+      sp.center = ft.m.c;
+      sp.radius = ft.m.r;
+      shape = sp;
+      break;
+    }
+  }
+  auto made = geometry::MakePrimitive(0, std::move(shape), up);
+  if (!made.ok()) return false;
+  *out = std::move(made).value();
+  out->fit.inlier_count = ft.inliers.size();
+  out->fit.residual_rms = ft.rms;
+  out->fit.segment_id = ft.segment;
+  out->inliers = ft.inliers;
+  return true;
+}
+
+// Best of plane / cylinder / sphere on `idx` (LS fits, one refit on inliers).
+Fitted BestLsModel(const Context& cx, const std::vector<int>& idx) {
+  Fitted best;
+  std::vector<int> in;
+  double rms = 0;
+  Model m;
+  if (FitPlane(cx, idx, &m)) {
+    Inliers(cx, m, idx, &in, &rms);
+    if (in.size() >= 3 && FitPlane(cx, in, &m)) Inliers(cx, m, idx, &in, &rms);
+    best.m = m;
+    best.inliers = in;
+    best.rms = rms;
+  }
+  const double explained = static_cast<double>(best.inliers.size()) / std::max<std::size_t>(1, idx.size());
+  if (explained > 0.95) return best;  // clearly planar: skip the curved models
+  auto consider = [&](bool ok, const Model& cand) {
+    if (!ok) return;
+    std::vector<int> cin;
+    double crms = 0;
+    Inliers(cx, cand, idx, &cin, &crms);
+    if (static_cast<double>(cin.size()) > cx.o.plane_preference * static_cast<double>(best.inliers.size()) ||
+        (best.m.type != geometry::PrimitiveType::kPlane && cin.size() > best.inliers.size())) {
+      best.m = cand;
+      best.inliers = std::move(cin);
+      best.rms = crms;
+    }
+  };
+  if (cx.o.fit_cylinders) { Model c; consider(FitCylinder(cx, idx, &c), c); }
+  if (cx.o.fit_spheres) { Model s; consider(FitSphere(cx, idx, &s), s); }
+  return best;
+}
+
+// Seeded RANSAC plane on idx (own implementation for the fast path).
+bool RansacPlane(const Context& cx, const std::vector<int>& idx, std::mt19937* rng, Fitted* out) {
+  if (idx.size() < 3) return false;
+  std::uniform_int_distribution<std::size_t> pick(0, idx.size() - 1);
+  std::size_t best_count = 0;
+  Model best;
+  const int iters = std::min(cx.o.max_iterations, 100);
+  for (int it = 0; it < iters; ++it) {
+    const Vec3 a = cx.f.points[idx[pick(*rng)]].cast<double>();
+    const Vec3 b = cx.f.points[idx[pick(*rng)]].cast<double>();
+    const Vec3 c = cx.f.points[idx[pick(*rng)]].cast<double>();
+    Vec3 n = (b - a).cross(c - a);
+    if (n.norm() < 1e-9) continue;
+    n.normalize();
+    Model m;
+    m.n = n;
+    m.d = n.dot(a);
+    std::size_t count = 0;
+    for (int i : idx)
+      if (std::abs(Distance(m, cx.f.points[i].cast<double>())) < cx.Tol(i)) ++count;
+    if (count > best_count) { best_count = count; best = m; }
+  }
+  if (best_count < 3) return false;
+  Inliers(cx, best, idx, &out->inliers, &out->rms);
+  Model refined;
+  if (FitPlane(cx, out->inliers, &refined)) {
+    Inliers(cx, refined, idx, &out->inliers, &out->rms);
+    best = refined;
+  }
+  out->m = best;
+  return true;
+}
+
+// Splits `idx` into 4-connected components on the image grid (continuity
+// `max_gap` m per m of range per cell); without a grid returns {idx}.
+std::vector<std::vector<int>> Components(const Context& cx, const std::vector<int>& idx,
+                                         const std::vector<int>& cell_of) {
+  std::vector<std::vector<int>> out;
+  const Frame& f = cx.f;
+  if (!f.on_grid() || cell_of.empty()) { out.push_back(idx); return out; }
+  const int gw = f.grid_width, gh = f.grid_height;
+  std::vector<int> local(f.grid.size(), -1);  // cell -> position in idx (sparse use)
+  std::vector<int> touched;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    local[cell_of[idx[k]]] = static_cast<int>(k);
+  }
+  std::vector<char> seen(idx.size(), 0);
+  const float gap = 0.015f * f.grid_step;
+  std::vector<int> stack;
+  for (std::size_t k0 = 0; k0 < idx.size(); ++k0) {
+    if (seen[k0]) continue;
+    std::vector<int> comp;
+    stack.assign(1, static_cast<int>(k0));
+    seen[k0] = 1;
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      comp.push_back(idx[k]);
+      const int cell = cell_of[idx[k]];
+      const int r = cell / gw, c = cell % gw;
+      const int nb[4] = {c > 0 ? cell - 1 : -1, c + 1 < gw ? cell + 1 : -1, r > 0 ? cell - gw : -1,
+                         r + 1 < gh ? cell + gw : -1};
+      const Eigen::Vector3f& p = f.points[idx[k]];
+      const float lim = gap * (p - f.sensor_origin).norm();
+      for (int nc : nb) {
+        if (nc < 0) continue;
+        const int j = local[nc];
+        if (j < 0 || seen[j]) continue;
+        if ((f.points[idx[j]] - p).squaredNorm() > lim * lim) continue;
+        seen[j] = 1;
+        stack.push_back(j);
+      }
+    }
+    std::sort(comp.begin(), comp.end());
+    out.push_back(std::move(comp));
+  }
+  return out;
+}
+
+std::vector<int> Minus(const std::vector<int>& idx, const std::vector<int>& remove_sorted) {
+  std::vector<int> rest;
+  rest.reserve(idx.size());
+  std::set_difference(idx.begin(), idx.end(), remove_sorted.begin(), remove_sorted.end(),
+                      std::back_inserter(rest));
+  return rest;
+}
+
+// Fast method for one group of points (sorted indices): the best LS model;
+// what it leaves (or everything, if it explains < 80%) is peeled by RANSAC
+// planes / LS curved models, each model's inliers split into connected pieces.
+std::vector<Fitted> FitGroup(const Context& cx, std::vector<int> idx, int segment, unsigned seed,
+                             const std::vector<int>& cell_of) {
+  std::vector<Fitted> out;
+  if (static_cast<int>(idx.size()) < cx.o.min_inliers) return out;
+  Fitted best = BestLsModel(cx, idx);
+  const double explained = static_cast<double>(best.inliers.size()) / static_cast<double>(idx.size());
+  if (explained >= 0.8) {
+    best.segment = segment;
+    std::sort(best.inliers.begin(), best.inliers.end());
+    idx = Minus(idx, best.inliers);
+    out.push_back(std::move(best));
+  }
+  std::mt19937 rng(seed);
+  for (int round = 0; round < 8 && static_cast<int>(idx.size()) >= cx.o.min_inliers; ++round) {
+    Fitted f;
+    if (!RansacPlane(cx, idx, &rng, &f)) break;
+    Fitted ls = BestLsModel(cx, idx);
+    if (ls.m.type != geometry::PrimitiveType::kPlane &&
+        ls.inliers.size() > cx.o.plane_preference * f.inliers.size())
+      f = std::move(ls);
+    std::sort(f.inliers.begin(), f.inliers.end());
+    bool any = false;
+    for (auto& comp : Components(cx, f.inliers, cell_of)) {
+      if (static_cast<int>(comp.size()) < cx.o.min_inliers) continue;
+      Fitted piece;
+      piece.m = f.m;
+      piece.segment = segment;
+      double ss = 0;
+      for (int i : comp) { const double e = Distance(f.m, cx.f.points[i].cast<double>()); ss += e * e; }
+      piece.rms = std::sqrt(ss / static_cast<double>(comp.size()));
+      piece.inliers = std::move(comp);
+      out.push_back(std::move(piece));
+      any = true;
+    }
+    idx = Minus(idx, f.inliers);
+    if (!any) break;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- Algorithm 1
+pcl::PointCloud<pcl::PointXYZ>::Ptr Subcloud(const Frame& f, const std::vector<int>& idx) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+  pc->resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) (*pc)[k].getVector3fMap() = f.points[idx[k]];
+  return pc;
+}
+
+pcl::PointCloud<pcl::Normal>::Ptr SubNormals(const Frame& f, const std::vector<int>& idx) {
+  pcl::PointCloud<pcl::Normal>::Ptr pc(new pcl::PointCloud<pcl::Normal>);
+  pc->resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    Eigen::Vector3f n = f.normals[idx[k]];
+    if (!n.allFinite()) n = Eigen::Vector3f::UnitZ();
+    (*pc)[k].getNormalVector3fMap() = n;
+  }
+  return pc;
+}
+
+std::vector<Fitted> Algorithm1(const Context& cx, std::vector<int> O, int segment) {
+  const auto& o = cx.o;
+  std::vector<Fitted> out;
+  while (static_cast<int>(O.size()) > o.tau_min && static_cast<int>(O.size()) < o.tau_max) {
+    auto pc = Subcloud(cx.f, O);
+    auto nc = SubNormals(cx.f, O);
+    struct Cand { pcl::PointIndices in; pcl::ModelCoefficients c; geometry::PrimitiveType t; };
+    std::vector<Cand> cands;
+    {
+      pcl::SACSegmentation<pcl::PointXYZ> seg;
+      seg.setOptimizeCoefficients(true);
+      seg.setModelType(pcl::SACMODEL_PLANE);
+      seg.setMethodType(pcl::SAC_RANSAC);
+      seg.setMaxIterations(o.max_iterations);
+      seg.setDistanceThreshold(o.distance_threshold);
+      seg.setInputCloud(pc);
+      Cand c; c.t = geometry::PrimitiveType::kPlane;
+      seg.segment(c.in, c.c);
+      if (c.c.values.size() == 4) cands.push_back(std::move(c));
+    }
+    if (o.fit_cylinders) {
+      pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+      seg.setOptimizeCoefficients(true);
+      seg.setModelType(pcl::SACMODEL_CYLINDER);
+      seg.setMethodType(pcl::SAC_RANSAC);
+      seg.setNormalDistanceWeight(o.normal_weight);
+      seg.setMaxIterations(o.max_iterations);
+      seg.setDistanceThreshold(o.distance_threshold);
+      seg.setRadiusLimits(o.min_radius, o.max_radius);
+      seg.setInputCloud(pc);
+      seg.setInputNormals(nc);
+      Cand c; c.t = geometry::PrimitiveType::kCylinder;
+      seg.segment(c.in, c.c);
+      if (c.c.values.size() == 7 && c.c.values[6] > 0) cands.push_back(std::move(c));
+    }
+    if (o.fit_spheres) {
+      pcl::SACSegmentation<pcl::PointXYZ> seg;
+      seg.setOptimizeCoefficients(true);
+      seg.setModelType(pcl::SACMODEL_SPHERE);
+      seg.setMethodType(pcl::SAC_RANSAC);
+      seg.setMaxIterations(o.max_iterations);
+      seg.setDistanceThreshold(o.distance_threshold);
+      seg.setRadiusLimits(o.min_radius, o.max_radius);
+      seg.setInputCloud(pc);
+      Cand c; c.t = geometry::PrimitiveType::kSphere;
+      seg.segment(c.in, c.c);
+      if (c.c.values.size() == 4 && c.c.values[3] > 0) cands.push_back(std::move(c));
+    }
+    const Cand* best = nullptr;
+    double best_score = 0;
+    for (const auto& c : cands) {
+      const double score = static_cast<double>(c.in.indices.size()) *
+                           (c.t == geometry::PrimitiveType::kPlane ? o.plane_preference : 1.0);
+      if (score > best_score) { best_score = score; best = &c; }
+    }
+    if (!best || best->in.indices.empty()) break;
+    Model m;
+    m.type = best->t;
+    const auto& v = best->c.values;
+    if (best->t == geometry::PrimitiveType::kPlane) {
+      Vec3 n(v[0], v[1], v[2]);
+      double d = -v[3] / n.norm();
+      n.normalize();
+      m.n = n; m.d = d;
+      Vec3 any = cx.f.points[O[best->in.indices[0]]].cast<double>();
+      if (n.dot(cx.eye - any) < 0) { m.n = -n; m.d = -d; }
+    } else if (best->t == geometry::PrimitiveType::kCylinder) {
+      m.c = Vec3(v[0], v[1], v[2]);
+      m.a = Vec3(v[3], v[4], v[5]).normalized();
+      m.r = v[6];
+    } else {
+      m.c = Vec3(v[0], v[1], v[2]);
+      m.r = v[3];
+    }
+    // Split the inliers by Euclidean clustering.
+    pcl::IndicesPtr inl(new pcl::Indices(best->in.indices.begin(), best->in.indices.end()));
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+    ec.setClusterTolerance(o.cluster_tolerance);
+    ec.setMinClusterSize(1);
+    ec.setMaxClusterSize(std::numeric_limits<int>::max());
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(pc);
+    ec.setIndices(inl);
+    std::vector<pcl::PointIndices> clusters;
+    ec.extract(clusters);
+    for (const auto& cl : clusters) {
+      if (static_cast<int>(cl.indices.size()) < o.min_inliers) continue;
+      Fitted f;
+      f.m = m;
+      f.segment = segment;
+      double ss = 0;
+      for (int k : cl.indices) {
+        f.inliers.push_back(O[k]);
+        const double e = Distance(m, cx.f.points[O[k]].cast<double>());
+        ss += e * e;
+      }
+      std::sort(f.inliers.begin(), f.inliers.end());
+      f.rms = std::sqrt(ss / static_cast<double>(f.inliers.size()));
+      out.push_back(std::move(f));
+    }
+    std::vector<char> taken(O.size(), 0);
+    for (int k : best->in.indices) taken[k] = 1;
+    std::vector<int> rest;
+    for (std::size_t k = 0; k < O.size(); ++k) if (!taken[k]) rest.push_back(O[k]);
+    O.swap(rest);
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& seg,
+                                       const PrimitiveOptions& o, const Eigen::Vector3d& up) {
+  if (Status s = o.Validate(); !s) return s.error();
+  Context cx{frame, o, frame.sensor_origin.cast<double>()};
+  // Groups: patches when the segmentation has them (fit method), else segments.
+  const bool use_patch = o.method == PrimitiveMethod::kFit && !seg.patch.empty();
+  const std::vector<int>& lab = use_patch ? seg.patch : seg.segment;
+  const int groups = use_patch ? seg.patches : seg.segments;
+  std::vector<std::vector<int>> members(std::max(groups, 0));
+  for (std::size_t i = 0; i < lab.size(); ++i)
+    if (lab[i] >= 0 && lab[i] < groups) members[lab[i]].push_back(static_cast<int>(i));
+  std::vector<int> cell_of;  // processed index -> grid cell (grid frames)
+  if (frame.on_grid()) {
+    cell_of.assign(frame.points.size(), -1);
+    for (std::size_t c = 0; c < frame.grid.size(); ++c)
+      if (frame.grid[c] >= 0) cell_of[frame.grid[c]] = static_cast<int>(c);
+  }
+  const bool concave = o.method == PrimitiveMethod::kRansac;
+  std::vector<std::vector<geometry::Primitive>> prims(members.size());
+  std::vector<std::vector<std::vector<int>>> extra(members.size());  // (groups)(prims) assigned points
+#pragma omp parallel for schedule(dynamic, 1) num_threads(internal::Threads(o.threads))
+  for (int g = 0; g < groups; ++g) {
+    const int segment = members[g].empty() ? -1 : seg.segment[members[g][0]];
+    std::vector<Fitted> fs = o.method == PrimitiveMethod::kFit
+                                 ? FitGroup(cx, members[g], segment, o.seed + 7919u * g, cell_of)
+                                 : Algorithm1(cx, members[g], segment);
+    std::vector<const Fitted*> kept;
+    for (auto& ft : fs) {
+      geometry::Primitive p;
+      if (ToPrimitive(cx, ft, up, concave, &p)) {
+        prims[g].push_back(std::move(p));
+        kept.push_back(&ft);
+      }
+    }
+    extra[g].assign(kept.size(), {});
+    if (o.method == PrimitiveMethod::kFit && o.assign_distance > 0 && !kept.empty()) {
+      std::vector<char> in(members[g].size(), 0);
+      for (const Fitted* ft : kept)
+        for (int i : ft->inliers) {
+          auto it = std::lower_bound(members[g].begin(), members[g].end(), i);
+          if (it != members[g].end() && *it == i) in[it - members[g].begin()] = 1;
+        }
+      for (std::size_t k = 0; k < members[g].size(); ++k) {
+        if (in[k]) continue;
+        const Vec3 q = frame.points[members[g][k]].cast<double>();
+        int best = -1;
+        double bd = o.assign_distance;
+        for (std::size_t j = 0; j < kept.size(); ++j) {
+          const double d = std::abs(Distance(kept[j]->m, q));
+          if (d < bd) { bd = d; best = static_cast<int>(j); }
+        }
+        if (best >= 0) extra[g][best].push_back(members[g][k]);
+      }
+    }
+  }
+  PrimitiveSet out;
+  out.label.assign(frame.points.size(), -1);
+  for (std::size_t g = 0; g < prims.size(); ++g)
+    for (std::size_t j = 0; j < prims[g].size(); ++j) {
+      auto& p = prims[g][j];
+      p.id = static_cast<int>(out.primitives.size()) + 1;
+      const int k = static_cast<int>(out.primitives.size());
+      for (int i : p.inliers) out.label[i] = k;
+      for (int i : extra[g][j]) out.label[i] = k;
+      out.primitives.push_back(std::move(p));
+      out.group.push_back(static_cast<int>(g));
+    }
+  return out;
+}
+
+}  // namespace afford::perception

@@ -1,0 +1,192 @@
+// Integration tests on the real scans in ../shared/data: every file runs; in
+// every mOSD scene the table is a horizontal plane with Support and every
+// object has a movable primitive with Push or Lift; quality floors (WOv, WOv
+// over objects, primitive match) set from the figures in docs/RESULTS.md; the
+// PCL scans give plausible tables (floors / table tops support, walls lean).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <cstdio>
+#include <map>
+
+#include "afford/hierarchy/embodiment.h"
+#include "afford/hierarchy/engine.h"
+#include "afford/hierarchy/hierarchy.h"
+#include "afford/perception/cloud.h"
+#include "afford/perception/metrics.h"
+#include "afford/perception/pipeline.h"
+
+namespace afford::perception {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kShared = AFFORD_SHARED_DATA_DIR;
+
+// Measured with the default preset (docs/results/perception.md): mean WOv
+// 0.977, WOv over objects 0.890, primitive match 0.860 (49/57) on the 16 mOSD
+// learn clouds. Floors leave a margin (the figures move by ±0.03 with small
+// parameter changes).
+constexpr double kFloorWov = 0.95;
+constexpr double kFloorWovObjects = 0.86;
+constexpr double kFloorMatch = 0.82;
+constexpr int kFloorTablesSupport = 13;    // measured 14/16 (the other two are < 1 m: Movable)
+constexpr double kFloorPushable = 0.75;    // measured 39/48 = 0.81 (objects with >= 1500 points)
+
+std::vector<std::string> Files(const std::string& sub) {
+  std::vector<std::string> f;
+  for (const auto& e : fs::directory_iterator(kShared + "/" + sub))
+    if (e.path().extension() == ".pcd") f.push_back(e.path().string());
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+struct Affordances {
+  hierarchy::Hierarchy h;
+  hierarchy::Embodiment robot;
+  hierarchy::EvaluationOptions options;
+  static Affordances Make() {
+    Affordances a;
+    auto h = hierarchy::Hierarchy::LoadDefault();
+    EXPECT_TRUE(h.ok()) << h.message();
+    a.h = std::move(*h);
+    auto r = hierarchy::LoadEmbodiment("armar3");
+    EXPECT_TRUE(r.ok()) << r.message();
+    a.robot = *r;
+    a.options.bimanual = false;
+    a.options.only = {"Support", "Lean", "Push", "Lift"};
+    a.options.keep_fields = false;
+    return a;
+  }
+  // max E(a+) per primitive for node `name`.
+  std::vector<float> MaxE(const hierarchy::SceneEvaluation& e, const char* name) const {
+    const int k = h.Find(name);
+    std::vector<float> out;
+    for (const auto& r : e.results) out.push_back(k >= 0 && r.evaluated[k] ? r.stats[k].max_e : 0.f);
+    return out;
+  }
+};
+
+Result<hierarchy::SceneEvaluation> Evaluate(Affordances& a, const Perception& p) {
+  a.options.up[0] = p.up.x();
+  a.options.up[1] = p.up.y();
+  a.options.up[2] = p.up.z();
+  return hierarchy::EvaluateScene(a.h, a.robot, p.primitives, a.options);
+}
+
+TEST(RealDataTest, MosdTablesSupportObjectsArePushableAndQualityFloorsHold) {
+  Affordances a = Affordances::Make();
+  double wov = 0, wov_objects = 0;
+  int matched = 0, objects = 0, files = 0;
+  int tables = 0, tables_support = 0, objects_checked = 0, objects_pushable = 0;
+  for (const auto& file : Files("mosd")) {
+    SCOPED_TRACE(file);
+    auto cloud = LoadCloud(file);
+    ASSERT_TRUE(cloud.ok()) << cloud.message();
+    auto p = Perceive(*cloud, DefaultOptions());
+    ASSERT_TRUE(p.ok()) << p.message();
+    auto e = Evaluate(a, *p);
+    ASSERT_TRUE(e.ok()) << e.message();
+    const auto support = a.MaxE(*e, "Support");
+    const auto push = a.MaxE(*e, "Push");
+    const auto lift = a.MaxE(*e, "Lift");
+    // Table: the primitive holding most table points (labels 1-9).
+    std::map<int, int> table_votes;
+    std::map<int, std::map<int, int>> object_votes;  // gt label -> primitive -> points
+    std::map<int, int> object_size;
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
+      const int l = cloud->labels[i], k = p->primitive_of_point[i];
+      if (!cloud->valid(i) || l == 0) continue;
+      if (l < 10 && k >= 0) ++table_votes[k];
+      if (l >= 10) {
+        ++object_size[l];
+        if (k >= 0) ++object_votes[l][k];
+      }
+    }
+    ASSERT_FALSE(table_votes.empty());
+    const int table = std::max_element(table_votes.begin(), table_votes.end(),
+                                       [](auto& x, auto& y) { return x.second < y.second; })->first;
+    const auto& tp = p->primitives[table];
+    EXPECT_EQ(tp.type(), geometry::PrimitiveType::kPlane);
+    EXPECT_LT(tp.up_angle, 15.0 * M_PI / 180) << "table is not horizontal";
+    // Support needs Fixed (an extent > 1 m): several mOSD tables are cropped
+    // below 1 m and are (correctly, by the rules) Movable; count, floor below.
+    ++tables;
+    if (support[table] > 0.5f) ++tables_support;
+    Eigen::Vector3d ext = tp.box.extents;
+    if (ext.maxCoeff() > 1.1) EXPECT_GT(support[table], 0.5f) << "a fixed table has no Support";
+    // Objects: some primitive mostly on the object is movable with Push or Lift.
+    for (const auto& [label, votes] : object_votes) {
+      if (object_size[label] < 1500) continue;  // slivers of occluded objects
+      bool ok = false;
+      for (const auto& [k, n] : votes) {
+        if (n < 0.2 * object_size[label]) continue;
+        if (push[k] > 0.5f || lift[k] > 0.5f) ok = true;
+      }
+      ++objects_checked;
+      if (ok) ++objects_pushable;
+    }
+    std::vector<std::uint8_t> finite(cloud->size());
+    for (std::size_t i = 0; i < cloud->size(); ++i) finite[i] = cloud->valid(i);
+    auto s = ScoreSegmentation(cloud->labels, finite, p->segment_of_point, p->primitive_of_point);
+    wov += s.wov;
+    wov_objects += s.wov_objects;
+    matched += s.objects_matched;
+    objects += s.gt_objects;
+    ++files;
+  }
+  ASSERT_EQ(files, 16);
+  std::printf("tables with Support %d/%d, objects with Push or Lift %d/%d, WOv %.3f, objects %.3f, match %d/%d\n",
+              tables_support, tables, objects_pushable, objects_checked, wov / files, wov_objects / files,
+              matched, objects);
+  EXPECT_GE(tables_support, kFloorTablesSupport);
+  EXPECT_GE(double(objects_pushable) / objects_checked, kFloorPushable);
+  EXPECT_GE(wov / files, kFloorWov);
+  EXPECT_GE(wov_objects / files, kFloorWovObjects);
+  EXPECT_GE(double(matched) / objects, kFloorMatch);
+}
+
+TEST(RealDataTest, PclScansGivePlausibleTables) {
+  Affordances a = Affordances::Make();
+  for (const auto& file : Files("pcl")) {
+    SCOPED_TRACE(file);
+    auto cloud = LoadCloud(file);
+    ASSERT_TRUE(cloud.ok()) << cloud.message();
+    auto p = Perceive(*cloud, DefaultOptions());
+    ASSERT_TRUE(p.ok()) << p.message();
+    ASSERT_FALSE(p->primitives.empty());
+    auto e = Evaluate(a, *p);
+    ASSERT_TRUE(e.ok()) << e.message();
+    const auto support = a.MaxE(*e, "Support");
+    const auto lean = a.MaxE(*e, "Lean");
+    // The largest horizontal plane (floor or table top) supports.
+    int best = -1;
+    std::size_t best_n = 0;
+    for (std::size_t k = 0; k < p->primitives.size(); ++k) {
+      const auto& q = p->primitives[k];
+      if (q.plane() && q.up_angle < 15.0 * M_PI / 180 && q.fit.inlier_count > best_n) {
+        best = int(k);
+        best_n = q.fit.inlier_count;
+      }
+    }
+    ASSERT_GE(best, 0) << "no horizontal plane";
+    std::printf("%s: %zu primitives, largest horizontal plane %d: extents %.2f %.2f %.2f, Support %.2f\n",
+                file.c_str(), p->primitives.size(), p->primitives[best].id, p->primitives[best].box.extents[0],
+                p->primitives[best].box.extents[1], p->primitives[best].box.extents[2], support[best]);
+    // Support needs Fixed (an extent > 1 m, SPEC §7); a smaller table top is Movable.
+    if (p->primitives[best].box.extents.maxCoeff() > 1.1) EXPECT_GT(support[best], 0.5f);
+    // No vertical plane supports; large vertical planes (walls) lean.
+    for (std::size_t k = 0; k < p->primitives.size(); ++k) {
+      const auto& q = p->primitives[k];
+      if (!q.plane() || q.up_angle < 75.0 * M_PI / 180) continue;
+      EXPECT_LT(support[k], 0.5f);
+      Eigen::Vector3d ext = q.box.extents;
+      std::sort(ext.data(), ext.data() + 3);
+      if (ext[1] > 1.0) EXPECT_GT(lean[k], 0.5f) << "wall " << q.id << " does not lean";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace afford::perception

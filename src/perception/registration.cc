@@ -1,0 +1,131 @@
+// registration.cc — S1: merge posed clouds, optional ICP, voxel de-duplication.
+#include "afford/perception/registration.h"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/icp.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unordered_set>
+
+namespace afford::perception {
+
+Status RegistrationOptions::Validate() const {
+  if (!(icp_max_distance > 0)) return Fail("registration.icp_max_distance: expected > 0");
+  if (icp_iterations < 1) return Fail("registration.icp_iterations: expected >= 1");
+  if (!(dedup_leaf >= 0)) return Fail("registration.dedup_leaf: expected >= 0");
+  return {};
+}
+
+Result<std::vector<PosedFile>> LoadPoseList(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Fail(path, ": cannot open pose list");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const std::exception& e) {
+    return Fail(path, ": not valid JSON (", e.what(), ")");
+  }
+  if (!j.is_object() || !j.contains("schema") || j["schema"] != "afford.poses/1")
+    return Fail(path, ": expected {\"schema\": \"afford.poses/1\", \"clouds\": [...]}");
+  if (!j.contains("clouds") || !j["clouds"].is_array() || j["clouds"].empty())
+    return Fail(path, ": clouds: expected a non-empty list");
+  const auto dir = std::filesystem::path(path).parent_path();
+  std::vector<PosedFile> out;
+  for (std::size_t k = 0; k < j["clouds"].size(); ++k) {
+    const auto& c = j["clouds"][k];
+    const std::string where = path + ": clouds[" + std::to_string(k) + "]";
+    if (!c.is_object() || !c.contains("file") || !c["file"].is_string())
+      return Fail(where, ".file: expected a file name");
+    PosedFile pf;
+    std::filesystem::path f = c["file"].get<std::string>();
+    pf.file = f.is_absolute() ? f.string() : (dir / f).string();
+    if (c.contains("pose")) {
+      const auto& p = c["pose"];
+      if (!p.is_array()) return Fail(where, ".pose: expected 7 or 16 numbers");
+      std::string text;
+      for (const auto& v : p) {
+        if (!v.is_number()) return Fail(where, ".pose: expected numbers");
+        text += std::to_string(v.get<double>()) + " ";
+      }
+      auto pose = ParsePose(text);
+      if (!pose.ok()) return Fail(where, ".pose: ", pose.message());
+      pf.pose = *pose;
+    }
+    out.push_back(std::move(pf));
+  }
+  return out;
+}
+
+Result<Cloud> Register(std::vector<Cloud> clouds, const RegistrationOptions& o,
+                       std::vector<RigidPose>* refined) {
+  if (Status s = o.Validate(); !s) return s.error();
+  if (clouds.empty()) return Fail("registration: no clouds");
+  if (refined) {
+    refined->clear();
+    for (const auto& c : clouds) refined->push_back(c.X_WS);
+  }
+  if (clouds.size() == 1) return std::move(clouds[0]);
+  auto to_pcl = [](const Cloud& c) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (c.valid(i)) pc->push_back(pcl::PointXYZ(c.points[i].x(), c.points[i].y(), c.points[i].z()));
+    return pc;
+  };
+  Cloud out;
+  out.source = clouds[0].source + " (+" + std::to_string(clouds.size() - 1) + " registered)";
+  out.X_WS = clouds[0].X_WS;
+  const bool rgb = std::all_of(clouds.begin(), clouds.end(), [](const Cloud& c) { return c.has_rgb(); });
+  pcl::PointCloud<pcl::PointXYZ>::Ptr scene = to_pcl(clouds[0]);
+  for (std::size_t k = 0; k < clouds.size(); ++k) {
+    Cloud& c = clouds[k];
+    if (k > 0 && o.icp) {
+      pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+      icp.setInputSource(to_pcl(c));
+      icp.setInputTarget(scene);
+      icp.setMaxCorrespondenceDistance(o.icp_max_distance);
+      icp.setMaximumIterations(o.icp_iterations);
+      pcl::PointCloud<pcl::PointXYZ> aligned;
+      icp.align(aligned);
+      if (icp.hasConverged()) {
+        const Eigen::Matrix4f M = icp.getFinalTransformation();
+        RigidPose T;
+        T.R = M.topLeftCorner<3, 3>().cast<double>();
+        T.t = M.topRightCorner<3, 1>().cast<double>();
+        for (auto& p : c.points)
+          if (p.allFinite()) p = (T * p.cast<double>()).cast<float>();
+        c.X_WS = T * c.X_WS;
+        if (refined) (*refined)[k] = c.X_WS;
+      }
+      *scene += *to_pcl(c);
+    } else if (k > 0) {
+      *scene += *to_pcl(c);
+    }
+  }
+  // Merge with voxel de-duplication (first point per voxel wins).
+  std::unordered_set<std::uint64_t> seen;
+  const double inv = o.dedup_leaf > 0 ? 1.0 / o.dedup_leaf : 0;
+  for (const Cloud& c : clouds) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (!c.valid(i)) continue;
+      const auto& p = c.points[i];
+      if (inv > 0) {
+        const auto q = [&](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) & 0x1FFFFF); };
+        const std::uint64_t key = (q(p.x()) << 42) | (q(p.y()) << 21) | q(p.z());
+        if (!seen.insert(key).second) continue;
+      }
+      out.points.push_back(p);
+      if (rgb) out.rgb.push_back(c.rgb[i]);
+    }
+  }
+  out.width = static_cast<int>(out.points.size());
+  out.height = 1;
+  return out;
+}
+
+}  // namespace afford::perception

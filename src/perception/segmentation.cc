@@ -1,0 +1,199 @@
+// segmentation.cc — S2 dispatch and the PCL-based methods (LCCP, region
+// growing, Euclidean clustering).
+#include "afford/perception/segmentation.h"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/lccp_segmentation.h>
+#include <pcl/segmentation/region_growing.h>
+#include <pcl/segmentation/supervoxel_clustering.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include "organized.h"
+
+namespace afford::perception {
+
+std::string_view ToString(SegmentationMethod m) {
+  switch (m) {
+    case SegmentationMethod::kOrganized: return "organized";
+    case SegmentationMethod::kLccp: return "lccp";
+    case SegmentationMethod::kRegion: return "region";
+    case SegmentationMethod::kEuclidean: return "euclidean";
+    case SegmentationMethod::kNone: return "none";
+  }
+  return "?";
+}
+
+Result<SegmentationMethod> SegmentationMethodFromString(std::string_view s) {
+  if (s == "organized") return SegmentationMethod::kOrganized;
+  if (s == "lccp") return SegmentationMethod::kLccp;
+  if (s == "region") return SegmentationMethod::kRegion;
+  if (s == "euclidean") return SegmentationMethod::kEuclidean;
+  if (s == "none") return SegmentationMethod::kNone;
+  return Fail("segmentation '", s, "': expected organized, lccp, region, euclidean or none");
+}
+
+Status SegmentationOptions::Validate() const {
+  auto pos = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!pos(neighbor_distance)) return Fail("segmentation.neighbor_distance: expected > 0");
+  if (!pos(neighbor_angle) || neighbor_angle > M_PI) return Fail("segmentation.neighbor_angle: expected (0, pi]");
+  if (min_patch_cells < 1) return Fail("segmentation.min_patch_cells: expected >= 1");
+  if (!(convex_tolerance >= 0)) return Fail("segmentation.convex_tolerance: expected >= 0");
+  if (!pos(voxel_resolution) || !pos(seed_resolution) || seed_resolution < voxel_resolution)
+    return Fail("segmentation.voxel_resolution/seed_resolution: expected 0 < voxel <= seed");
+  if (!pos(smoothness)) return Fail("segmentation.smoothness: expected > 0");
+  if (!pos(cluster_tolerance)) return Fail("segmentation.cluster_tolerance: expected > 0");
+  if (region_neighbors < 3) return Fail("segmentation.region_neighbors: expected >= 3");
+  if (min_segment_size < 1) return Fail("segmentation.min_segment_size: expected >= 1");
+  return {};
+}
+
+namespace {
+
+template <class PointT>
+typename pcl::PointCloud<PointT>::Ptr ToPcl(const Frame& f) {
+  typename pcl::PointCloud<PointT>::Ptr pc(new pcl::PointCloud<PointT>);
+  pc->resize(f.points.size());
+  for (std::size_t i = 0; i < f.points.size(); ++i) (*pc)[i].getVector3fMap() = f.points[i];
+  return pc;
+}
+
+pcl::PointCloud<pcl::Normal>::Ptr NormalsToPcl(const Frame& f) {
+  pcl::PointCloud<pcl::Normal>::Ptr pc(new pcl::PointCloud<pcl::Normal>);
+  pc->resize(f.normals.size());
+  for (std::size_t i = 0; i < f.normals.size(); ++i) {
+    Eigen::Vector3f n = f.normals[i];
+    if (!n.allFinite()) n = Eigen::Vector3f::UnitZ();  // PCL algorithms choke on NaN normals
+    (*pc)[i].getNormalVector3fMap() = n;
+    (*pc)[i].curvature = 0;
+  }
+  return pc;
+}
+
+// Renumbers labels (≥ 0 kept) densely in order of first appearance.
+int Densify(std::vector<int>* labels) {
+  std::map<int, int> m;
+  for (int& l : *labels) {
+    if (l < 0) continue;
+    auto [it, ins] = m.try_emplace(l, static_cast<int>(m.size()));
+    l = it->second;
+  }
+  return static_cast<int>(m.size());
+}
+
+Segmentation Lccp(const Frame& f, const SegmentationOptions& o) {
+  using PointT = pcl::PointXYZRGBA;
+  auto pc = ToPcl<PointT>(f);
+  for (auto& p : *pc) p.rgba = 0xFF808080u;
+  pcl::SupervoxelClustering<PointT> super(static_cast<float>(o.voxel_resolution),
+                                          static_cast<float>(o.seed_resolution));
+  super.setUseSingleCameraTransform(f.sensor_origin.isZero(1e-6f));
+  super.setInputCloud(pc);
+  super.setNormalCloud(NormalsToPcl(f));
+  super.setColorImportance(static_cast<float>(o.color_importance));
+  super.setSpatialImportance(static_cast<float>(o.spatial_importance));
+  super.setNormalImportance(static_cast<float>(o.normal_importance));
+  std::map<std::uint32_t, pcl::Supervoxel<PointT>::Ptr> clusters;
+  super.extract(clusters);
+  std::multimap<std::uint32_t, std::uint32_t> adjacency;
+  super.getSupervoxelAdjacency(adjacency);
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = super.getLabeledCloud();
+  pcl::LCCPSegmentation<PointT> lccp;
+  lccp.setConcavityToleranceThreshold(static_cast<float>(o.concavity_tolerance_deg));
+  lccp.setSanityCheck(o.sanity_criterion);
+  lccp.setSmoothnessCheck(true, static_cast<float>(o.voxel_resolution),
+                          static_cast<float>(o.seed_resolution), 0.1f);
+  lccp.setKFactor(0);
+  lccp.setMinSegmentSize(static_cast<std::uint32_t>(o.min_segment_size));
+  lccp.setInputSupervoxels(clusters, adjacency);
+  lccp.segment();
+  lccp.relabelCloud(*labeled);
+  Segmentation seg;
+  seg.segment.assign(f.points.size(), -1);
+  for (std::size_t i = 0; i < f.points.size() && i < labeled->size(); ++i) {
+    const std::uint32_t l = (*labeled)[i].label;
+    seg.segment[i] = l == 0 ? -1 : static_cast<int>(l);
+  }
+  seg.segments = Densify(&seg.segment);
+  return seg;
+}
+
+Segmentation Region(const Frame& f, const SegmentationOptions& o) {
+  auto pc = ToPcl<pcl::PointXYZ>(f);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+  rg.setMinClusterSize(o.min_segment_size);
+  rg.setSearchMethod(tree);
+  rg.setNumberOfNeighbours(o.region_neighbors);
+  rg.setInputCloud(pc);
+  rg.setInputNormals(NormalsToPcl(f));
+  rg.setSmoothnessThreshold(static_cast<float>(o.smoothness));
+  rg.setCurvatureTestFlag(false);
+  rg.setResidualTestFlag(false);
+  std::vector<pcl::PointIndices> clusters;
+  rg.extract(clusters);
+  Segmentation seg;
+  seg.segment.assign(f.points.size(), -1);
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    for (int i : clusters[c].indices) seg.segment[i] = static_cast<int>(c);
+  seg.segments = Densify(&seg.segment);
+  return seg;
+}
+
+Segmentation Euclidean(const Frame& f, const SegmentationOptions& o) {
+  auto pc = ToPcl<pcl::PointXYZ>(f);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(pc);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(o.cluster_tolerance);
+  ec.setMinClusterSize(o.min_segment_size);
+  ec.setMaxClusterSize(std::numeric_limits<int>::max());
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(pc);
+  std::vector<pcl::PointIndices> clusters;
+  ec.extract(clusters);
+  Segmentation seg;
+  seg.segment.assign(f.points.size(), -1);
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    for (int i : clusters[c].indices) seg.segment[i] = static_cast<int>(c);
+  seg.segments = Densify(&seg.segment);
+  return seg;
+}
+
+}  // namespace
+
+Result<Segmentation> Segment(const Frame& frame, const SegmentationOptions& o) {
+  if (Status s = o.Validate(); !s) return s.error();
+  switch (o.method) {
+    case SegmentationMethod::kOrganized:
+      if (!frame.on_grid())
+        return Fail("segmentation 'organized' needs an organized cloud without voxel grid "
+                    "(use lccp, region or euclidean)");
+      return internal::OrganizedSegment(frame, o);
+    case SegmentationMethod::kLccp:
+      // PCL 1.13 (Debian 12) aborts inside SupervoxelClustering::extract with
+      // "double free or corruption" (PCL issues #2598, #5457) in this build;
+      // a crash is not an acceptable answer to a user, so it is opt-in.
+      if (!std::getenv("AFFORD_ALLOW_LCCP"))
+        return Fail("segmentation 'lccp': disabled because PCL 1.13's SupervoxelClustering aborts "
+                    "(double free, PCL issue #5457) in this build; set AFFORD_ALLOW_LCCP=1 to try, "
+                    "or use region");
+      return Lccp(frame, o);
+    case SegmentationMethod::kRegion: return Region(frame, o);
+    case SegmentationMethod::kEuclidean: return Euclidean(frame, o);
+    case SegmentationMethod::kNone: {
+      Segmentation seg;
+      seg.segment.assign(frame.points.size(), 0);
+      seg.segments = 1;
+      return seg;
+    }
+  }
+  return Fail("segmentation: unknown method");
+}
+
+}  // namespace afford::perception
