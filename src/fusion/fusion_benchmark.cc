@@ -1,4 +1,4 @@
-// Benchmarks of evidence fusion (docs/results/fusion.md):
+// Benchmarks of evidence fusion (docs/RESULTS.md (section 3)):
 //   BM_SelectiveFusion1M   one selective observation fused into a ~1 M-sample
 //                          field: kernel over the reached samples + Dempster
 //                          + re-evaluation of the hierarchy for those samples

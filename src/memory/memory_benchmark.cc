@@ -1,4 +1,4 @@
-// Benchmarks of the observation memory (docs/results/fusion.md):
+// Benchmarks of the observation memory (docs/RESULTS.md (section 3)):
 //   BM_AppendObservation  one acknowledged (committed, fsync'ed) observation
 //   BM_ReadLog10k         reading a log of 10,000 observations
 //   BM_LoadScene10k       LoadScene: read + sample/evaluate + rebuild from 10,000

@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kShared = AFFORD_SHARED_DATA_DIR;
 
-// Measured with the default preset (docs/results/perception.md): mean WOv
+// Measured with the default preset (docs/RESULTS.md (section 2)): mean WOv
 // 0.977, WOv over objects 0.890, primitive match 0.860 (49/57) on the 16 mOSD
 // learn clouds. Floors leave a margin (the figures move by ±0.03 with small
 // parameter changes).

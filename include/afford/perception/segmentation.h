@@ -30,7 +30,7 @@ struct SegmentationOptions {
   // neighbor_distance · depth · grid_step (m per m of depth per cell) and their
   // normals differ by less than neighbor_angle (rad).
   double neighbor_distance = 0.012;
-  double neighbor_angle = 0.155;      // ≈ 8.9° (tuned on mOSD, see docs/results/perception.md)
+  double neighbor_angle = 0.155;      // ≈ 8.9° (tuned on mOSD, see docs/RESULTS.md (section 2))
   int min_patch_cells = 20;           // smaller patches dissolve and are refilled
   double convex_tolerance = 0.05;     // ≈ 3°: concave boundaries up to this count as convex
   // lccp (PCL): supervoxel voxel/seed resolution (m) and weights.
