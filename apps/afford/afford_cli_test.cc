@@ -203,7 +203,9 @@ TEST(Cli, EvaluateWritesTheSummaryContract) {
         EXPECT_EQ(best[0]["position"].size(), 3u);
         EXPECT_EQ(best[0]["rotation"].size(), 4u);
       }
-      if (pair && !best.empty()) EXPECT_EQ(best[0]["poses"].size(), 2u);
+      if (pair && !best.empty()) {
+        EXPECT_EQ(best[0]["poses"].size(), 2u);
+      }
     }
   }
   EXPECT_TRUE(std::filesystem::exists(out + "/fields/Support.ply"));
@@ -246,6 +248,54 @@ TEST(Cli, BadInputGivesOneLineErrors) {
   ExpectOneLineError(Afford("evaluate --primitives " + kDemo + " --only Fly"), "unknown affordance 'Fly'");
   ExpectOneLineError(Afford("evaluate"), "missing --primitives");
   ExpectOneLineError(Afford("frobnicate"), "unknown command");
+}
+
+// The observation memory through the command line: store a scene, add a
+// validation, reject bad input without changing the database, export/import,
+// rebuild, and choose the next pose to validate.
+TEST(Cli, MemoryAndValidateNextFlow) {
+  const std::string dir = ::testing::TempDir() + "afford_memory_cli/";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string db = dir + "m.db", db2 = dir + "m2.db";
+  const std::string prims = WriteTemp("afford_rail.json",
+      R"({"schema": "afford.primitives/1", "primitives": [{"id": 1, "type": "cylinder", "point": [0,0,1], "axis": [1,0,0], "radius": 0.02, "length": 2.0}]})");
+  CmdResult r = Afford("memory add-scene --db " + db + " --primitives " + prims + " --name rail");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("scene 1"), std::string::npos) << r.out;
+  const std::string at = " --db " + db + " --scene 1 --affordance G-Prismatic --primitive 1 --position 0.3,0,1.02 --rotation 0,1,0,0";
+  r = Afford("memory observe" + at + " --outcome success --eta 0.7");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Afford("memory export --db " + db + " --out " + dir + "before.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Bad input: one-line errors, and the database is left unchanged.
+  ExpectOneLineError(Afford("memory observe" + at + " --eta 1.5"), "eta");
+  ExpectOneLineError(Afford("memory observe --db " + db + " --scene 1 --affordance Fly --primitive 1 --position 0.3,0,1.02"), "Fly");
+  ExpectOneLineError(Afford("memory observe --db " + db + " --scene 1 --affordance Hold --primitive 7 --position 0.3,0,1.02"), "7");
+  ExpectOneLineError(Afford("memory observe" + at + " --rotation 0,1,0,0.5"), "quaternion");
+  ExpectOneLineError(Afford("memory list --db " + prims), prims);
+  r = Afford("memory export --db " + db + " --out " + dir + "after.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream b(dir + "before.json"), a(dir + "after.json");
+  const std::string before((std::istreambuf_iterator<char>(b)), {}), after((std::istreambuf_iterator<char>(a)), {});
+  EXPECT_EQ(before, after);
+  EXPECT_NE(before.find("afford.memory/1"), std::string::npos);
+  // Import into a fresh database and rebuild from its log.
+  r = Afford("memory import " + dir + "before.json --db " + db2);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Afford("memory list --db " + db2);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("rail"), std::string::npos) << r.out;
+  r = Afford("memory rebuild --db " + db2 + " --scene 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("Hold"), std::string::npos) << r.out;
+  for (const char* strategy : {"paper", "boundary"}) {
+    r = Afford(std::string("validate-next --db ") + db + " --scene 1 --affordance Hold --seed 3 --strategy " + strategy);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("chosen: primitive 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("why"), std::string::npos) << r.out;
+  }
+  ExpectOneLineError(Afford("validate-next --db " + db + " --scene 1 --affordance Hold --strategy best"), "unknown strategy");
 }
 
 TEST(Cli, HelpOnEveryCommand) {

@@ -158,7 +158,6 @@ std::vector<int> FillAndMerge(const Frame& f, std::vector<int>* cell_label, int 
   //    away from the boundary on either side (edge cells have blended normals).
   const int depth = 4;
   std::map<std::pair<int, int>, std::array<int, 2>> votes;  // (a<b) -> {convex, total}
-  std::map<std::pair<int, int>, int> skipped_far, skipped_deep;  // diagnostics
   const float tol = static_cast<float>(std::sin(o.convex_tolerance));
   for (int r = 0; r < gh; ++r) {
     for (int c = 0; c < gw; ++c) {
@@ -172,7 +171,7 @@ std::vector<int> FillAndMerge(const Frame& f, std::vector<int>* cell_label, int 
         const int cell2 = r2 * gw + c2;
         const int pb = cell_patch[cell2];
         if (pb < 0 || pb == pa) continue;
-        if (!near(id_at(cell), id_at(cell2))) { ++skipped_far[{std::min(pa, pb), std::max(pa, pb)}]; continue; }
+        if (!near(id_at(cell), id_at(cell2))) continue;
         // Deeper cells: step back on side a, forward on side b. A label with a
         // model normal (plane) uses it; others need a deeper cell's normal.
         const bool la = label_normal && (*label_normal)[pa].allFinite();
@@ -192,7 +191,7 @@ std::vector<int> FillAndMerge(const Frame& f, std::vector<int>* cell_label, int 
         }
         if (ia < 0 && la) ia = id_at(cell);
         if (ib < 0 && lb) ib = id_at(cell2);
-        if (ia < 0 || ib < 0) { ++skipped_deep[{std::min(pa, pb), std::max(pa, pb)}]; continue; }
+        if (ia < 0 || ib < 0) continue;
         Eigen::Vector3f d = f.points[ia] - f.points[ib];
         const float len = d.norm();
         if (!(len > 0)) continue;
@@ -207,10 +206,6 @@ std::vector<int> FillAndMerge(const Frame& f, std::vector<int>* cell_label, int 
     }
   }
   UnionFind uf(patches);
-  if (std::getenv("AFFORD_DEBUG_VOTES"))
-    for (const auto& [key, v] : votes)
-      std::fprintf(stderr, "vote %d-%d: %d/%d far %d deep %d\n", key.first, key.second, v[0], v[1],
-                   skipped_far[key], skipped_deep[key]);
   for (const auto& [key, v] : votes)
     if (v[1] >= 3 && 2 * v[0] > v[1]) uf.Join(key.first, key.second);
   if (group) {

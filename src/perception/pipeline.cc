@@ -115,12 +115,6 @@ Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::
                                         Eigen::Vector3f::Constant(std::nanf("")));
     for (std::size_t k = 0; k < prims->primitives.size(); ++k)
       if (const auto* pl = prims->primitives[k].plane()) normal[k] = pl->normal.cast<float>();
-    if (std::getenv("AFFORD_DEBUG_VOTES"))
-      for (std::size_t k = 0; k < prims->primitives.size(); ++k) {
-        const auto& q = prims->primitives[k];
-        std::fprintf(stderr, "prim %zu type %d n %.2f %.2f %.2f inl %zu c %.2f %.2f %.2f\n", k, (int)q.type(),
-                     normal[k].x(), normal[k].y(), normal[k].z(), q.inliers.size(), q.box.center.x(), q.box.center.y(), q.box.center.z());
-      }
     segment = internal::RefineSegments(*frame, prims->label, static_cast<int>(prims->primitives.size()),
                                        prims->group, &normal, o.segmentation, &segments);
     for (auto& p : prims->primitives)
