@@ -43,11 +43,12 @@ std::string DataDir() {
   return AFFORD_DATA_DIR;
 }
 
-Result<Embodiment> ParseEmbodiment(std::string_view text, std::string_view src) {
+namespace {
+Result<Embodiment> ParseEmbodimentImpl(std::string_view text, std::string_view src) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     return Fail(std::string(src), ": invalid JSON (", e.what(), ")");
   }
   if (!j.is_object()) return Fail(std::string(src), ": expected a JSON object");
@@ -71,6 +72,16 @@ Result<Embodiment> ParseEmbodiment(std::string_view text, std::string_view src) 
   }
   if (auto st = e.Validate(); !st) return Fail(std::string(src), ": ", st.message());
   return e;
+}
+
+}  // namespace
+
+Result<Embodiment> ParseEmbodiment(std::string_view text, std::string_view src) {
+  try {
+    return ParseEmbodimentImpl(text, src);
+  } catch (const nlohmann::json::exception& e) {
+    return Fail(std::string(src), ": unexpected JSON value (", e.what(), ")");
+  }
 }
 
 Result<Embodiment> LoadEmbodiment(std::string_view name_or_path) {

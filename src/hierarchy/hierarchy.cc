@@ -357,11 +357,20 @@ Result<Hierarchy> Hierarchy::Load(const std::string& path) {
 Result<Hierarchy> Hierarchy::LoadDefault() { return Load(DataDir() + "/hierarchy/whole_body.json"); }
 
 Result<Hierarchy> Hierarchy::Parse(std::string_view text, std::string_view source_name) {
+  // Field accessors can still throw on unexpected JSON types: one line, never a crash.
+  try {
+    return ParseChecked(text, source_name);
+  } catch (const nlohmann::json::exception& e) {
+    return Fail(std::string(source_name), ": unexpected JSON value (", e.what(), ")");
+  }
+}
+
+Result<Hierarchy> Hierarchy::ParseChecked(std::string_view text, std::string_view source_name) {
   const std::string src(source_name);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     return Fail(src, ": invalid JSON (", e.what(), ")");
   }
   if (!j.is_object()) return Fail(src, ": expected a JSON object");

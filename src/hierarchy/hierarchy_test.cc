@@ -122,6 +122,17 @@ TEST(Embodiment, ShippedRobotsAndErrors) {
      "forehand_length": 0.1, "shoulder_length": 0.4})j", "x.json");
   ASSERT_FALSE(parsed.ok());
   EXPECT_NE(parsed.message().find("hand_length"), std::string::npos);
+  // A field of the wrong JSON type is an error, not an exception.
+  parsed = ParseEmbodiment(R"j({"name": 5, "hand_length": 0.2, "hand_breadth": 0.1, "hand_aperture": 0.1,
+     "forehand_length": 0.1, "shoulder_length": 0.4})j", "x.json");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.message().rfind("x.json: ", 0), 0u) << parsed.message();
+  auto hf = Hierarchy::Parse(R"j({"schema": "afford.hierarchy/1", "nodes": [{"name": "A", "layer": "A0",
+     "rule": "v_x^s > 0.1", "description": 3}]})j", "h.json");
+  ASSERT_FALSE(hf.ok());
+  EXPECT_EQ(hf.message().rfind("h.json: ", 0), 0u) << hf.message();
+  hf = Hierarchy::Parse(R"j({"schema": "afford.hierarchy/1", "parameters": {"x": 1e999}, "nodes": []})j", "h.json");
+  ASSERT_FALSE(hf.ok());
 }
 
 // A user adds an affordance through the definition file alone and evaluates it.

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -59,6 +60,45 @@ TEST(PrimitivesJson, ErrorsNameTheField) {
   r = ReadPrimitivesFile("/nonexistent/p.json");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message().find("/nonexistent/p.json: cannot open"), std::string::npos);
+}
+
+// Mutated files never crash the readers: each gives a value or a one-line error.
+TEST(PrimitivesJson, RandomMutationsNeverCrash) {
+  auto text = ReadTextFile(std::string(AFFORD_DATA_DIR) + "/scenes/demo_scene.json");
+  ASSERT_TRUE(text.ok());
+  auto htext = ReadTextFile(std::string(AFFORD_DATA_DIR) + "/hierarchy/whole_body.json");
+  ASSERT_TRUE(htext.ok());
+  std::mt19937_64 rng(2026);
+  const std::string alphabet = "{}[]:,\"-.0123456789eE +nulltruefalseNaN\n\\";
+  int ok = 0, failed = 0;
+  for (int t = 0; t < 300; ++t) {
+    for (std::string* src : {&*text, &*htext}) {
+      std::string m = *src;
+      const int edits = 1 + int(rng() % 4);
+      for (int e = 0; e < edits; ++e) {
+        const std::size_t at = rng() % m.size();
+        switch (rng() % 3) {
+          case 0: m[at] = alphabet[rng() % alphabet.size()]; break;
+          case 1: m.erase(at, 1 + rng() % 8); break;
+          default: m.insert(at, 1, alphabet[rng() % alphabet.size()]); break;
+        }
+      }
+      if (src == &*text) {
+        auto r = ParsePrimitives(m, "mutated.json");
+        if (r.ok()) ++ok;
+        else {
+          ++failed;
+          EXPECT_EQ(r.message().find('\n'), std::string::npos) << r.message();
+          EXPECT_EQ(r.message().rfind("mutated.json", 0), 0u) << r.message();
+        }
+      } else {
+        auto r = hierarchy::Hierarchy::Parse(m, "mutated_h.json");
+        if (!r.ok()) EXPECT_EQ(r.message().find('\n'), std::string::npos) << r.message();
+      }
+    }
+  }
+  EXPECT_GT(failed, 0);
+  EXPECT_GT(ok + failed, 0);
 }
 
 TEST(AffordanceSummary, ListsEveryAffordanceForEveryPrimitive) {

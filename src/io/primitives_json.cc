@@ -146,7 +146,8 @@ Result<geometry::Primitive> ParseOne(const json& o, const Ctx& c, const Vec3& up
 
 }  // namespace
 
-Result<PrimitiveScene> ParsePrimitives(std::string_view text, std::string_view source_name) {
+namespace {
+Result<PrimitiveScene> ParseImpl(std::string_view text, std::string_view source_name) {
   Ctx c{std::string(source_name), ""};
   json j;
   try {
@@ -158,6 +159,8 @@ Result<PrimitiveScene> ParsePrimitives(std::string_view text, std::string_view s
       if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
     }
     return Fail(c.src, ":", line, ":", col, ": invalid JSON (expected a primitives file)");
+  } catch (const json::exception& e) {  // e.g. a number that overflows a double
+    return Fail(c.src, ": invalid JSON (", e.what(), ")");
   }
   if (!j.is_object()) return Fail(c.src, ": expected a JSON object with \"schema\" and \"primitives\"");
   if (!j.contains("schema") || !j["schema"].is_string())
@@ -187,6 +190,17 @@ Result<PrimitiveScene> ParsePrimitives(std::string_view text, std::string_view s
     scene.primitives.push_back(std::move(*p));
   }
   return scene;
+}
+
+}  // namespace
+
+Result<PrimitiveScene> ParsePrimitives(std::string_view text, std::string_view source_name) {
+  // Field accessors can still throw on unexpected JSON types: one line, never a crash.
+  try {
+    return ParseImpl(text, source_name);
+  } catch (const json::exception& e) {
+    return Fail(std::string(source_name), ": unexpected JSON value (", e.what(), ")");
+  }
 }
 
 Result<PrimitiveScene> ReadPrimitivesFile(const std::string& path) {

@@ -109,6 +109,8 @@ class Hierarchy {
   int pair_anchor() const { return pair_anchor_; }
 
  private:
+  // Parse() without its guard against unexpected JSON value types.
+  static Result<Hierarchy> ParseChecked(std::string_view json_text, std::string_view source_name);
   std::vector<Node> nodes_;
   std::map<std::string, double, std::less<>> parameters_;
   std::string source_;
