@@ -93,7 +93,9 @@ TEST(PrimitivesJson, RandomMutationsNeverCrash) {
         }
       } else {
         auto r = hierarchy::Hierarchy::Parse(m, "mutated_h.json");
-        if (!r.ok()) EXPECT_EQ(r.message().find('\n'), std::string::npos) << r.message();
+        if (!r.ok()) {
+          EXPECT_EQ(r.message().find('\n'), std::string::npos) << r.message();
+        }
       }
     }
   }

@@ -200,7 +200,9 @@ TEST(PipelineTest, CropBoxRemovesPoints) {
   auto p = Perceive(c, o);
   ASSERT_TRUE(p.ok());
   for (std::size_t i = 0; i < c.size(); ++i)
-    if (c.valid(i) && c.points[i].z() > 1.21f) EXPECT_EQ(p->segment_of_point[i], -1);
+    if (c.valid(i) && c.points[i].z() > 1.21f) {
+      EXPECT_EQ(p->segment_of_point[i], -1);
+    }
   o.preprocess.crop = Eigen::AlignedBox3f(Eigen::Vector3f(5, 5, 5), Eigen::Vector3f(6, 6, 6));
   EXPECT_FALSE(Perceive(c, o).ok());
 }

@@ -115,7 +115,9 @@ TEST(RealDataTest, MosdTablesSupportObjectsArePushableAndQualityFloorsHold) {
     ++tables;
     if (support[table] > 0.5f) ++tables_support;
     Eigen::Vector3d ext = tp.box.extents;
-    if (ext.maxCoeff() > 1.1) EXPECT_GT(support[table], 0.5f) << "a fixed table has no Support";
+    if (ext.maxCoeff() > 1.1) {
+      EXPECT_GT(support[table], 0.5f) << "a fixed table has no Support";
+    }
     // Objects: some primitive mostly on the object is movable with Push or Lift.
     for (const auto& [label, votes] : object_votes) {
       if (object_size[label] < 1500) continue;  // slivers of occluded objects
@@ -175,7 +177,9 @@ TEST(RealDataTest, PclScansGivePlausibleTables) {
                 file.c_str(), p->primitives.size(), p->primitives[best].id, p->primitives[best].box.extents[0],
                 p->primitives[best].box.extents[1], p->primitives[best].box.extents[2], support[best]);
     // Support needs Fixed (an extent > 1 m, SPEC §7); a smaller table top is Movable.
-    if (p->primitives[best].box.extents.maxCoeff() > 1.1) EXPECT_GT(support[best], 0.5f);
+    if (p->primitives[best].box.extents.maxCoeff() > 1.1) {
+      EXPECT_GT(support[best], 0.5f);
+    }
     // No vertical plane supports; large vertical planes (walls) lean.
     for (std::size_t k = 0; k < p->primitives.size(); ++k) {
       const auto& q = p->primitives[k];
@@ -183,7 +187,9 @@ TEST(RealDataTest, PclScansGivePlausibleTables) {
       EXPECT_LT(support[k], 0.5f);
       Eigen::Vector3d ext = q.box.extents;
       std::sort(ext.data(), ext.data() + 3);
-      if (ext[1] > 1.0) EXPECT_GT(lean[k], 0.5f) << "wall " << q.id << " does not lean";
+      if (ext[1] > 1.0) {
+        EXPECT_GT(lean[k], 0.5f) << "wall " << q.id << " does not lean";
+      }
     }
   }
 }
