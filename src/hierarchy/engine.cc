@@ -66,8 +66,6 @@ struct ConstExpr {
   const Expr* expr;
 };
 
-constexpr float kNaNGuard = 0.0f;
-
 }  // namespace
 
 struct Evaluator::Program {
@@ -89,7 +87,6 @@ struct Compiler {
   const Embodiment& robot;
   Evaluator::Program& prog;
   StageProgram& stage;
-  Level level;  // kPose or kPair
   std::map<std::string, int> memo;  // leaf / gather key → slot
 
   belief::Decision MakeDecision(const Expr& e) const {
@@ -172,7 +169,6 @@ struct Compiler {
         return {false, out};
       }
       case Expr::Kind::kNodeRef: {
-        const Node& ref = h.nodes()[e.node];
         Operand src;
         if (e.pose_slot) {
           // Pair stage: gather a pose-level node's field at x1 or x2.
@@ -191,7 +187,6 @@ struct Compiler {
             src = {false, op.out};
           }
         } else {
-          (void)ref;
           src = {false, stage.node_slot[e.node]};
         }
         if (out < 0) return src;
@@ -515,15 +510,15 @@ Result<Evaluator> Evaluator::Create(const Hierarchy& h, const Embodiment& robot,
   // Resolve primitive-level leaves of every expression once.
   std::function<void(const Expr&)> leaves = [&](const Expr& e) {
     if (e.kind == Expr::Kind::kLeaf && e.level == Level::kPrimitive) {
-      Compiler tmp{h, robot, prog, prog.pose, Level::kPose, {}};
+      Compiler tmp{h, robot, prog, prog.pose, {}};
       prog.prim_leaf[&e] = tmp.MakeDecision(e);
     }
     for (const auto& c : e.children) leaves(c);
   };
   for (std::size_t k = 0; k < N; ++k) leaves(nodes[k].expr);
 
-  Compiler pose{h, robot, prog, prog.pose, Level::kPose, {}};
-  Compiler pair{h, robot, prog, prog.pair, Level::kPair, {}};
+  Compiler pose{h, robot, prog, prog.pose, {}};
+  Compiler pair{h, robot, prog, prog.pair, {}};
   for (std::size_t k = 0; k < N; ++k) {
     if (!ev.active_[k]) continue;
     switch (nodes[k].level) {

@@ -87,6 +87,19 @@ Status CheckCandidates(const Candidates& c) {
   return Status::Ok();
 }
 
+// The m-th largest score among free candidates, m = ⌈fraction · free⌉ (≥ 1):
+// everything at or above it forms the top fraction.
+float TopFractionThreshold(const float* score, Workspace& ws, std::size_t n, std::size_t free,
+                           double fraction) {
+  const std::size_t m =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(free))));
+  ws.sorted.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!ws.excluded[i]) ws.sorted.push_back(score[i]);
+  std::nth_element(ws.sorted.begin(), ws.sorted.begin() + (m - 1), ws.sorted.end(), std::greater<float>());
+  return ws.sorted[m - 1];
+}
+
 // Uniform choice among the indices i with score[i] >= threshold and not
 // excluded; returns the pool size through *pool.
 std::size_t DrawAtLeast(const std::vector<float>& score, const std::vector<std::uint8_t>& excluded,
@@ -234,14 +247,7 @@ Result<Choice> SelectNext(const Options& options, const Candidates& c, std::mt19
     case Strategy::kPaper: {
       // C = u + b·d; threshold = the m-th largest C among free candidates.
       for (std::size_t i = 0; i < n; ++i) score[i] = (1.0f - b[i] - d[i]) + b[i] * d[i];
-      const std::size_t m = std::max<std::size_t>(
-          1, static_cast<std::size_t>(std::ceil(options.top_fraction * static_cast<double>(free))));
-      ws.sorted.clear();
-      for (std::size_t i = 0; i < n; ++i)
-        if (!ws.excluded[i]) ws.sorted.push_back(score[i]);
-      std::nth_element(ws.sorted.begin(), ws.sorted.begin() + (m - 1), ws.sorted.end(),
-                       std::greater<float>());
-      threshold = ws.sorted[m - 1];
+      threshold = TopFractionThreshold(score, ws, n, free, options.top_fraction);
       out.index = DrawAtLeast(ws.score, ws.excluded, threshold, rng, &out.pool);
       break;
     }
@@ -260,14 +266,7 @@ Result<Choice> SelectNext(const Options& options, const Candidates& c, std::mt19
         break;
       }
       if (options.boundary_top_fraction > 0.0) {
-        const std::size_t m = std::max<std::size_t>(
-            1, static_cast<std::size_t>(std::ceil(options.boundary_top_fraction * static_cast<double>(free))));
-        ws.sorted.clear();
-        for (std::size_t i = 0; i < n; ++i)
-          if (!ws.excluded[i]) ws.sorted.push_back(score[i]);
-        std::nth_element(ws.sorted.begin(), ws.sorted.begin() + (m - 1), ws.sorted.end(),
-                         std::greater<float>());
-        threshold = ws.sorted[m - 1];
+        threshold = TopFractionThreshold(score, ws, n, free, options.boundary_top_fraction);
       }
       out.index = DrawAtLeast(ws.score, ws.excluded, threshold, rng, &out.pool);
       break;
