@@ -21,6 +21,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
     add_compile_options(-march=native)
   endif()
 endif()
+# Eigen's heap allocator must match Debian's PCL build in every translation
+# unit: PCL calls Eigen::internal::aligned_malloc (an inline function that the
+# dynamic linker may bind to our executable's copy) and frees with std::free.
+# With -march=native (AVX, 32/64-byte alignment) or under ASan (which turns off
+# Eigen's "malloc is already aligned" path) our copy is Eigen's hand-made
+# allocator and PCL's free aborts ("double free or corruption"). 16-byte
+# alignment is what glibc's (and ASan's) malloc guarantees on x86-64.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(AFFORD_SANITIZE)
   add_compile_options(-fsanitize=${AFFORD_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${AFFORD_SANITIZE})

@@ -19,6 +19,30 @@ Mass Decide(const Decision& dec, float x) {
   return {dec.eta * g, dec.eta * (1.0f - g)};
 }
 
+namespace {
+// P(L > beta) under the random-window model, softened by the sigmoid.
+float AtLeast(const Decision& dec, float beta, float x) {
+  const float s = Sigmoid(dec.lambda, beta, x);
+  if (!(beta > 0.f)) return s;
+  return std::max(s, std::clamp(x / beta, 0.f, 1.f));
+}
+}  // namespace
+
+float GammaLowerBound(const Decision& dec, float x) {
+  switch (dec.op) {
+    case Comparison::kGreater: return AtLeast(dec, dec.beta1, x);
+    case Comparison::kLess: return 1.f - AtLeast(dec, dec.beta1, x);
+    case Comparison::kInterval:
+      return std::max(0.f, AtLeast(dec, dec.beta1, x) - AtLeast(dec, dec.beta2, x));
+  }
+  return 0.5f;
+}
+
+Mass DecideLowerBound(const Decision& dec, float x) {
+  const float g = GammaLowerBound(dec, x);
+  return {dec.eta * g, dec.eta * (1.0f - g)};
+}
+
 void AndFields(ConstFieldRef x, ConstFieldRef y, FieldRef out) {
   const float* xb = x.b; const float* xd = x.d;
   const float* yb = y.b; const float* yd = y.d;

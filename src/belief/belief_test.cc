@@ -210,6 +210,32 @@ TEST(Belief, SigmoidDecisions) {
   }
 }
 
+// A length seen only in part (x is a lower bound): P(L > β) = x/β below β,
+// certain above it; never less than the closed decision for ">".
+TEST(Belief, LowerBoundDecisions) {
+  Decision g{Comparison::kGreater, 1.f, 0.f, 1000.f, 0.9f};
+  EXPECT_NEAR(GammaLowerBound(g, 0.5f), 0.5f, 1e-6);
+  EXPECT_NEAR(GammaLowerBound(g, 0.98f), 0.98f, 1e-6);
+  EXPECT_GT(GammaLowerBound(g, 1.2f), 0.999f);
+  EXPECT_NEAR(GammaLowerBound(g, 0.f), 0.f, 1e-6);
+  Decision l{Comparison::kLess, 1.f, 0.f, 1000.f, 0.9f};
+  EXPECT_NEAR(GammaLowerBound(l, 0.3f), 0.7f, 1e-6);
+  Decision in{Comparison::kInterval, 0.2f, 0.8f, 1000.f, 0.9f};
+  EXPECT_NEAR(GammaLowerBound(in, 0.4f), 0.5f, 1e-6);  // 1 − 0.4/0.8
+  EXPECT_NEAR(GammaLowerBound(in, 0.9f), 0.f, 1e-6);   // known to exceed 0.8
+  for (const Decision& dec : {g, l, in})
+    for (float x : {0.f, 0.1f, 0.5f, 0.99f, 1.f, 2.f}) {
+      const Mass m = DecideLowerBound(dec, x);
+      EXPECT_BELIEF_VALID(m);
+      EXPECT_NEAR(m.b + m.d, dec.eta, 1e-6);
+      if (dec.op == Comparison::kGreater) {
+        EXPECT_GE(GammaLowerBound(dec, x), Gamma(dec, x) - 1e-6f);
+      }
+    }
+  Decision zero{Comparison::kGreater, 0.f, 0.f, 1000.f, 0.9f};
+  EXPECT_NEAR(GammaLowerBound(zero, 0.01f), Gamma(zero, 0.01f), 1e-6);
+}
+
 TEST(Belief, KernelConventions) {
   KernelOptions o;
   const float t[3] = {0, 0, 0}, q[4] = {1, 0, 0, 0};

@@ -272,8 +272,14 @@ double PrimitiveProperty(const geometry::Primitive& p, Property prop) {
 Mass EvalScalar(const Expr& e, const geometry::Primitive& p, const std::vector<Mass>& node_values,
                 const Evaluator::Program& prog) {
   switch (e.kind) {
-    case Expr::Kind::kLeaf:
-      return belief::Decide(prog.prim_leaf.at(&e), float(PrimitiveProperty(p, e.property)));
+    case Expr::Kind::kLeaf: {
+      const belief::Decision& dec = prog.prim_leaf.at(&e);
+      const float x = float(PrimitiveProperty(p, e.property));
+      const int axis = e.property == Property::kWidth ? 0 : e.property == Property::kHeight ? 1
+                       : e.property == Property::kDepth ? 2 : -1;
+      if (axis >= 0 && p.open_extent[axis]) return belief::DecideLowerBound(dec, x);
+      return belief::Decide(dec, x);
+    }
     case Expr::Kind::kNodeRef: return node_values[e.node];
     case Expr::Kind::kNot: return belief::Not(EvalScalar(e.children[0], p, node_values, prog));
     case Expr::Kind::kAnd:

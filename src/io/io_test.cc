@@ -34,6 +34,31 @@ TEST(PrimitivesJson, ParsesNormalisesAndRoundTrips) {
   }
 }
 
+TEST(PrimitivesJson, OpenAxesRoundTripAndAreChecked) {
+  const std::string scene = R"j({"schema": "afford.primitives/1", "up": [0, 0, 1], "primitives": [
+    {"id": 1, "type": "plane", "normal": [0, 0, 1], "polygon": [[0,0,1],[0.8,0,1],[0.8,0.5,1],[0,0.5,1]],
+     "thickness": 0.02, "open_axes": [[-1, 0.05, 0]]}]})j";
+  auto s = ParsePrimitives(scene, "o.json");
+  ASSERT_TRUE(s.ok()) << s.message();
+  const auto& p = s->primitives[0];
+  int open = 0;
+  for (int k = 0; k < 3; ++k)
+    if (p.open_extent[k]) {
+      ++open;
+      EXPECT_NEAR(p.box.extents[k], 0.8, 1e-6);  // the x axis: 0.8 m long
+    }
+  EXPECT_EQ(open, 1);
+  auto again = ParsePrimitives(WritePrimitives(*s), "rt.json");
+  ASSERT_TRUE(again.ok()) << again.message();
+  EXPECT_EQ(again->primitives[0].open_extent, p.open_extent);
+  std::string bad = scene;
+  bad.replace(bad.find("[[-1, 0.05, 0]]"), 15, "[[1, 1, 0]]");
+  auto r = ParsePrimitives(bad, "o.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("o.json: primitives[0].open_axes[0]: expected a direction"), std::string::npos)
+      << r.message();
+}
+
 TEST(PrimitivesJson, ErrorsNameTheField) {
   auto err = [](const std::string& body) {
     auto r = ParsePrimitives(R"({"schema": "afford.primitives/1", "primitives": [)" + body + "]}", "f.json");

@@ -141,6 +141,22 @@ Result<geometry::Primitive> ParseOne(const json& o, const Ctx& c, const Vec3& up
     prim->fit.residual_rms = o["residual_rms"].get<double>();
   if (o.contains("segment") && o["segment"].is_number_integer())
     prim->fit.segment_id = o["segment"].get<int>();
+  if (o.contains("open_axes")) {
+    // Directions of box axes whose extent is a lower bound (Primitive::open_extent).
+    const json& a = o["open_axes"];
+    if (!a.is_array()) return c.Err("open_axes", "expected a list of [x, y, z] directions");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string field = "open_axes[" + std::to_string(i) + "]";
+      auto v = Vector(a[i], field, c);
+      if (!v) return v.error();
+      if (v->norm() < 1e-9) return c.Err(field, "expected a non-zero direction");
+      int best = -1;
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(prim->box.axes.col(k).dot(v->normalized())) > std::cos(10.0 * M_PI / 180)) best = k;
+      if (best < 0) return c.Err(field, "expected a direction within 10 degrees of one of the primitive's box axes");
+      prim->open_extent[best] = true;
+    }
+  }
   return prim;
 }
 
@@ -248,6 +264,10 @@ std::string WritePrimitives(const PrimitiveScene& scene) {
       o["residual_rms"] = p.fit.residual_rms;
     }
     if (p.fit.segment_id >= 0) o["segment"] = p.fit.segment_id;
+    json open = json::array();
+    for (int k = 0; k < 3; ++k)
+      if (p.open_extent[k]) open.push_back(Vec(Vec3(p.box.axes.col(k))));
+    if (!open.empty()) o["open_axes"] = open;
     arr.push_back(o);
   }
   j["primitives"] = arr;

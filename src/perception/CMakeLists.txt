@@ -20,21 +20,17 @@ afford_add_library(perception
     pipeline.cc
     metrics.cc
     preset.cc
+    visibility.cc
   DEPS afford::geometry afford::core Eigen3::Eigen nlohmann_json::nlohmann_json
        OpenMP::OpenMP_CXX)
 # PCL stays private: no PCL type appears in afford/perception/*.h.
 target_include_directories(afford_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(afford_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(afford_perception PRIVATE ${PCL_LIBRARIES})
-# PCL is built without -march=native. With AVX, Eigen would use its own
-# aligned malloc in our code while PCL's compiled code frees with std::free
-# (and vice versa) — a crash. Cap Eigen's alignment at 16 bytes (what PCL was
-# built with) in this library; its public structs hold no aligned Eigen type.
-target_compile_definitions(afford_perception PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
-# And the library is compiled for the baseline ISA PCL itself was built for:
-# with -march=native (AVX-512) a pcl::PointCloud filled by PCL and released by
-# our code aborts with "double free or corruption" (measured, also with the
-# alignment cap). The flag comes after the project's -march=native and wins.
+# Eigen's alignment and allocator are capped project-wide (top-level
+# CMakeLists.txt) to match Debian's PCL. This library, the one that hands
+# PCL types back and forth, is also compiled for the baseline ISA PCL was
+# built for, so no PCL template instantiated here differs from PCL's own.
 target_compile_options(afford_perception PRIVATE -march=x86-64 -mtune=native)
 
 afford_add_test(perception_cloud_io_test SOURCES cloud_io_test.cc DEPS afford::perception

@@ -15,6 +15,7 @@
 #include <limits>
 #include <sstream>
 
+#include "pcl_console.h"
 #include "afford/perception/cloud.h"
 
 namespace afford::perception {
@@ -57,15 +58,15 @@ const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& blob, const char*
   return nullptr;
 }
 
-void QuietPcl() {
+}  // namespace
+
+void internal::QuietPcl() {
   static const bool once = [] {
     pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
     return true;
   }();
   (void)once;
 }
-
-}  // namespace
 
 Status LoadOptions::Validate() const {
   if (pose && (!pose->R.allFinite() || !pose->t.allFinite())) return Fail("pose: expected finite numbers");
@@ -110,7 +111,7 @@ Result<RigidPose> ParsePose(const std::string& text) {
 
 Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
   if (Status s = options.Validate(); !s) return Fail(path, ": ", s.message());
-  QuietPcl();
+  internal::QuietPcl();
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) return Fail(path, ": cannot open (No such file or directory)");
@@ -229,7 +230,7 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
 }
 
 Status SavePcd(const Cloud& cloud, const std::string& path, const std::string& encoding) {
-  QuietPcl();
+  internal::QuietPcl();
   pcl::PointCloud<pcl::PointXYZRGBL> pc;
   pc.width = static_cast<std::uint32_t>(cloud.width);
   pc.height = static_cast<std::uint32_t>(cloud.height);

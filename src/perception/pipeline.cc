@@ -7,6 +7,8 @@
 #include <cstdlib>
 
 #include "organized.h"
+#include "pcl_console.h"
+#include "visibility.h"
 
 namespace afford::perception {
 namespace {
@@ -40,21 +42,20 @@ PipelineOptions ThesisOptions() {
   o.name = "thesis";
   o.preprocess.voxel_leaf = 0.02;
   o.preprocess.normals = NormalMethod::kKnn;
-  // LCCP is the thesis's reference, but PCL 1.13's supervoxels abort in this
-  // build (segmentation.cc); PCL region growing is the thesis's documented
-  // alternative ("region growing ... can be configured", §3.1).
-  o.segmentation.method = SegmentationMethod::kRegion;
-  o.segmentation.min_segment_size = 10;
+  o.segmentation.method = SegmentationMethod::kLccp;  // supervoxels + LCCP (§3.1)
+  o.segmentation.min_segment_size = 3;                // supervoxels
   o.primitives.method = PrimitiveMethod::kRansac;
   o.primitives.distance_threshold = 0.01;
   o.primitives.min_inliers = 10;
   o.primitives.tau_min = 10;
+  o.open_extents = false;  // the thesis decides Movable/Fixed from the visible box
   o.threads = 1;
   return o;
 }
 
 Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::string* note) {
   if (Status s = in.Validate(); !s) return s.error();
+  internal::QuietPcl();
   PipelineOptions o = in;
   if (o.threads > 0) {
     o.preprocess.threads = o.segmentation.threads = o.primitives.threads = o.threads;
@@ -131,12 +132,15 @@ Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::
     out.primitive_of_point[i] = prims->label[k];
   }
   out.primitives = std::move(prims->primitives);
+  if (o.open_extents) internal::MarkOpenExtents(cloud, *frame, out.primitive_of_point, &out.primitives);
+  auto t5 = Clock::now();
   out.segments = segments;
   out.processed_points = frame->size();
   out.times.preprocess_ms = Ms(t0, t1);
   out.times.segment_ms = Ms(t1, t2);
   out.times.primitives_ms = Ms(t2, t3);
   out.times.segment_ms += Ms(t3, t4);
+  out.times.primitives_ms += Ms(t4, t5);
   return out;
 }
 

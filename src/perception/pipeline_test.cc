@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 
 #include "afford/perception/metrics.h"
@@ -111,6 +113,66 @@ TEST(PipelineTest, DefaultFindsTableAndBoxFaces) {
   EXPECT_EQ(s.under_segmented, 0);
 }
 
+// Majority ground-truth label of each primitive's input points.
+std::vector<int> PrimitiveLabels(const Cloud& c, const Perception& p) {
+  std::vector<std::map<int, int>> votes(p.primitives.size());
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (p.primitive_of_point[i] >= 0) ++votes[p.primitive_of_point[i]][c.labels[i]];
+  std::vector<int> out;
+  for (const auto& v : votes)
+    out.push_back(v.empty() ? -1 : std::max_element(v.begin(), v.end(), [](auto& a, auto& b) {
+                                     return a.second < b.second;
+                                   })->first);
+  return out;
+}
+
+// The table runs out of the image (near edge) and ends in empty space (far
+// edge, sides: no data), so its in-plane extents are lower bounds; the box is
+// seen whole (its edges border the table behind or beside it) and is closed.
+// Cropping the box in half opens the axis that the crop cuts.
+TEST(PipelineTest, OpenExtentsWhereThePrimitiveLeavesTheObservedRegion) {
+  const Cloud c = RenderScene(false, 7);
+  auto p = Perceive(c, DefaultOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  const auto label = PrimitiveLabels(c, *p);
+  int tables = 0, boxes = 0;
+  for (std::size_t k = 0; k < p->primitives.size(); ++k) {
+    const auto& q = p->primitives[k];
+    const int open = q.open_extent[0] + q.open_extent[1] + q.open_extent[2];
+    if (label[k] == 1 && q.fit.inlier_count > 5000) {
+      ++tables;
+      EXPECT_EQ(open, 2) << "table: both in-plane extents are lower bounds";
+    }
+    if (label[k] == 20 && q.fit.inlier_count > 200) {
+      ++boxes;
+      EXPECT_EQ(open, 0) << "box face " << q.id << " is seen whole";
+    }
+  }
+  EXPECT_EQ(tables, 1);
+  EXPECT_GE(boxes, 1);
+
+  PipelineOptions off = DefaultOptions();
+  off.open_extents = false;
+  auto q = Perceive(c, off);
+  ASSERT_TRUE(q.ok());
+  for (const auto& prim : q->primitives) EXPECT_FALSE(prim.open_extent[0] || prim.open_extent[1] || prim.open_extent[2]);
+
+  // Crop at x = 0 (camera frame = W here): the box faces are cut along x.
+  PipelineOptions crop = DefaultOptions();
+  crop.preprocess.crop = Eigen::AlignedBox3f(Eigen::Vector3f(-5, -5, -5), Eigen::Vector3f(0.0f, 5, 5));
+  auto r = Perceive(c, crop);
+  ASSERT_TRUE(r.ok()) << r.message();
+  const auto rl = PrimitiveLabels(c, *r);
+  int cut = 0;
+  for (std::size_t k = 0; k < r->primitives.size(); ++k) {
+    const auto& b = r->primitives[k];
+    if (rl[k] != 20 || b.fit.inlier_count < 100) continue;
+    for (int d = 0; d < 3; ++d)
+      if (b.open_extent[d] && std::abs(b.box.axes.col(d).x()) > 0.9) ++cut;
+  }
+  EXPECT_GE(cut, 1) << "a cropped box face has an open extent along x";
+}
+
 TEST(PipelineTest, FitsTheCylinder) {
   const Cloud c = RenderScene(true, 2);
   auto p = Perceive(c, DefaultOptions());
@@ -148,17 +210,7 @@ TEST(PipelineTest, SerialAndParallelGiveIdenticalResults) {
 
 TEST(PipelineTest, EverySegmentationMethodRuns) {
   const Cloud c = RenderScene(true, 4);
-  {
-    // LCCP is opt-in (PCL 1.13 aborts in SupervoxelClustering): a clear error, no crash.
-    PipelineOptions o = ThesisOptions();
-    o.segmentation.method = SegmentationMethod::kLccp;
-    if (!std::getenv("AFFORD_ALLOW_LCCP")) {
-      auto p = Perceive(c, o);
-      ASSERT_FALSE(p.ok());
-      EXPECT_NE(p.message().find("lccp"), std::string::npos);
-    }
-  }
-  for (const char* m : {"organized", "region", "euclidean", "none"}) {
+  for (const char* m : {"organized", "lccp", "region", "euclidean", "none"}) {
     PipelineOptions o = DefaultOptions();
     o.segmentation.method = *SegmentationMethodFromString(m);
     if (o.segmentation.method != SegmentationMethod::kOrganized) o.preprocess.voxel_leaf = 0.02;
@@ -172,6 +224,21 @@ TEST(PipelineTest, EverySegmentationMethodRuns) {
       EXPECT_GT(s.primitive_coverage, 0.3) << m << " " << ToString(pm);
     }
   }
+}
+
+// Regression: PCL's single-camera transform (log z) on a cloud whose sensor
+// rotation flips z (VIEWPOINT 0 0 0 0 1 0 0, as in the PCL test scans) hit an
+// octree assertion and aborted. LCCP must run on such a cloud.
+TEST(PipelineTest, LccpRunsOnACloudInWorldCoordinates) {
+  Cloud c = RenderScene(false, 6);
+  c.X_WS.R = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (auto& p : c.points) p = (c.X_WS.R.cast<float>() * p).eval();
+  PipelineOptions o = ThesisOptions();
+  o.segmentation.method = SegmentationMethod::kLccp;
+  auto p = Perceive(c, o);
+  ASSERT_TRUE(p.ok()) << p.message();
+  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  EXPECT_GT(s.wov, 0.8);
 }
 
 TEST(PipelineTest, ThesisReferenceFindsTableAndBox) {

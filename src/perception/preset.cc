@@ -84,6 +84,9 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
     } else if (k == "threads") {
       if (!it->is_number_integer()) return Fail(src, ": threads: expected an integer");
       o.threads = it->get<int>();
+    } else if (k == "open_extents") {
+      if (!it->is_boolean()) return Fail(src, ": open_extents: expected true or false");
+      o.open_extents = it->get<bool>();
     } else if (k == "up") {
       if (it->is_string() && *it == "auto") o.up.reset();
       else if (it->is_array() && it->size() == 3 && (*it)[0].is_number() && (*it)[1].is_number() && (*it)[2].is_number())
@@ -149,6 +152,8 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Bool("fit_cylinders", &p.fit_cylinders);
         r.Bool("fit_spheres", &p.fit_spheres);
         r.Num("assign_distance", &p.assign_distance);
+        r.Bool("concave_boundary", &p.concave_boundary);
+        r.Num("hull_alpha", &p.hull_alpha);
         r.Uns("seed", &p.seed);
       }
       r.Done();
@@ -188,6 +193,7 @@ std::string PresetToJson(const PipelineOptions& o) {
   j["schema"] = "afford.preset/1";
   j["name"] = o.name;
   j["threads"] = o.threads;
+  j["open_extents"] = o.open_extents;
   if (o.up) j["up"] = {o.up->x(), o.up->y(), o.up->z()};
   else j["up"] = "auto";
   const auto& p = o.preprocess;
@@ -218,7 +224,8 @@ std::string PresetToJson(const PipelineOptions& o) {
                      {"plane_preference", q.plane_preference}, {"min_radius", q.min_radius},
                      {"max_radius", q.max_radius}, {"max_cylinder_length", q.max_cylinder_length},
                      {"fit_cylinders", q.fit_cylinders}, {"fit_spheres", q.fit_spheres},
-                     {"assign_distance", q.assign_distance}, {"seed", q.seed}};
+                     {"assign_distance", q.assign_distance}, {"concave_boundary", q.concave_boundary},
+                     {"hull_alpha", q.hull_alpha}, {"seed", q.seed}};
   return j.dump(2) + "\n";
 }
 

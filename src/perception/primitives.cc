@@ -43,6 +43,7 @@ Status PrimitiveOptions::Validate() const {
   if (min_inliers < 3) return Fail("primitives.min_inliers: expected >= 3");
   if (!pos(cluster_tolerance)) return Fail("primitives.cluster_tolerance: expected > 0");
   if (!(plane_preference >= 1)) return Fail("primitives.plane_preference: expected >= 1");
+  if (!(hull_alpha > 0) || !std::isfinite(hull_alpha)) return Fail("primitives.hull_alpha: expected > 0 (m)");
   if (!pos(min_radius) || max_radius <= min_radius) return Fail("primitives.min_radius/max_radius: expected 0 < min < max");
   if (!pos(max_cylinder_length)) return Fail("primitives.max_cylinder_length: expected > 0");
   return {};
@@ -279,8 +280,7 @@ struct Fitted {
 };
 
 // Builds the Primitive (descriptors via MakePrimitive); false if degenerate.
-bool ToPrimitive(const Context& cx, const Fitted& ft, const Vec3& up, bool concave,
-                 geometry::Primitive* out) {
+bool ToPrimitive(const Context& cx, const Fitted& ft, const Vec3& up, geometry::Primitive* out) {
   const auto& P = cx.f.points;
   geometry::Shape shape;
   switch (ft.m.type) {
@@ -296,7 +296,7 @@ bool ToPrimitive(const Context& cx, const Fitted& ft, const Vec3& up, bool conca
         const Vec3 q = P[i].cast<double>() - o;
         uv.emplace_back(q.dot(e1), q.dot(e2));
       }
-      std::vector<Vec2> hull = concave ? ConcaveHull2D(uv, 0.05) : ConvexHull2D(uv);
+      std::vector<Vec2> hull = cx.o.concave_boundary ? ConcaveHull2D(uv, cx.o.hull_alpha) : ConvexHull2D(uv);
       if (hull.size() < 3) return false;
       for (const Vec2& h : hull) pl.polygon.push_back(o + h.x() * e1 + h.y() * e2);
       pl.thickness = std::max(0.004, 4 * ft.rms);
@@ -648,7 +648,6 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
     for (std::size_t c = 0; c < frame.grid.size(); ++c)
       if (frame.grid[c] >= 0) cell_of[frame.grid[c]] = static_cast<int>(c);
   }
-  const bool concave = o.method == PrimitiveMethod::kRansac;
   std::vector<std::vector<geometry::Primitive>> prims(members.size());
   std::vector<std::vector<std::vector<int>>> extra(members.size());  // (groups)(prims) assigned points
 #pragma omp parallel for schedule(dynamic, 1) num_threads(internal::Threads(o.threads))
@@ -660,7 +659,7 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
     std::vector<const Fitted*> kept;
     for (auto& ft : fs) {
       geometry::Primitive p;
-      if (ToPrimitive(cx, ft, up, concave, &p)) {
+      if (ToPrimitive(cx, ft, up, &p)) {
         prims[g].push_back(std::move(p));
         kept.push_back(&ft);
       }

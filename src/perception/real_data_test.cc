@@ -17,6 +17,7 @@
 #include "afford/perception/cloud.h"
 #include "afford/perception/metrics.h"
 #include "afford/perception/pipeline.h"
+#include "afford/perception/registration.h"
 
 namespace afford::perception {
 namespace {
@@ -31,8 +32,7 @@ const std::string kShared = AFFORD_SHARED_DATA_DIR;
 constexpr double kFloorWov = 0.95;
 constexpr double kFloorWovObjects = 0.86;
 constexpr double kFloorMatch = 0.82;
-constexpr int kFloorTablesSupport = 13;    // measured 14/16 (the other two are < 1 m: Movable)
-constexpr double kFloorPushable = 0.75;    // measured 39/48 = 0.81 (objects with >= 1500 points)
+constexpr double kFloorPushable = 0.75;    // measured 40/48 = 0.83 (objects with >= 1500 points)
 
 std::vector<std::string> Files(const std::string& sub) {
   std::vector<std::string> f;
@@ -110,14 +110,13 @@ TEST(RealDataTest, MosdTablesSupportObjectsArePushableAndQualityFloorsHold) {
     const auto& tp = p->primitives[table];
     EXPECT_EQ(tp.type(), geometry::PrimitiveType::kPlane);
     EXPECT_LT(tp.up_angle, 15.0 * M_PI / 180) << "table is not horizontal";
-    // Support needs Fixed (an extent > 1 m): several mOSD tables are cropped
-    // below 1 m and are (correctly, by the rules) Movable; count, floor below.
+    // Support needs Fixed (an extent > 1 m). The mOSD tables are cropped to
+    // about 1 m; they leave the observed region, so their extents are lower
+    // bounds (Primitive::open_extent) and Fixed is believed (FORMULAS.md).
     ++tables;
     if (support[table] > 0.5f) ++tables_support;
-    Eigen::Vector3d ext = tp.box.extents;
-    if (ext.maxCoeff() > 1.1) {
-      EXPECT_GT(support[table], 0.5f) << "a fixed table has no Support";
-    }
+    EXPECT_TRUE(tp.open_extent[0] || tp.open_extent[1] || tp.open_extent[2]) << "table not seen as cropped";
+    EXPECT_GT(support[table], 0.5f) << "the table has no Support";
     // Objects: some primitive mostly on the object is movable with Push or Lift.
     for (const auto& [label, votes] : object_votes) {
       if (object_size[label] < 1500) continue;  // slivers of occluded objects
@@ -142,7 +141,7 @@ TEST(RealDataTest, MosdTablesSupportObjectsArePushableAndQualityFloorsHold) {
   std::printf("tables with Support %d/%d, objects with Push or Lift %d/%d, WOv %.3f, objects %.3f, match %d/%d\n",
               tables_support, tables, objects_pushable, objects_checked, wov / files, wov_objects / files,
               matched, objects);
-  EXPECT_GE(tables_support, kFloorTablesSupport);
+  EXPECT_EQ(tables_support, tables);
   EXPECT_GE(double(objects_pushable) / objects_checked, kFloorPushable);
   EXPECT_GE(wov / files, kFloorWov);
   EXPECT_GE(wov_objects / files, kFloorWovObjects);
@@ -176,10 +175,9 @@ TEST(RealDataTest, PclScansGivePlausibleTables) {
     std::printf("%s: %zu primitives, largest horizontal plane %d: extents %.2f %.2f %.2f, Support %.2f\n",
                 file.c_str(), p->primitives.size(), p->primitives[best].id, p->primitives[best].box.extents[0],
                 p->primitives[best].box.extents[1], p->primitives[best].box.extents[2], support[best]);
-    // Support needs Fixed (an extent > 1 m, SPEC §7); a smaller table top is Movable.
-    if (p->primitives[best].box.extents.maxCoeff() > 1.1) {
-      EXPECT_GT(support[best], 0.5f);
-    }
+    // Support needs Fixed (an extent > 1 m, SPEC §7). The mug scan's table is
+    // 0.5 m in view but runs out of the image: its extents are lower bounds.
+    EXPECT_GT(support[best], 0.5f);
     // No vertical plane supports; large vertical planes (walls) lean.
     for (std::size_t k = 0; k < p->primitives.size(); ++k) {
       const auto& q = p->primitives[k];
@@ -192,6 +190,44 @@ TEST(RealDataTest, PclScansGivePlausibleTables) {
       }
     }
   }
+}
+
+// S1 on a real scan: two overlapping views cut from office1 (left and right
+// 70 % of the image, every 3rd pixel), the second displaced by a known pose
+// error (3 cm, 2° about the vertical); ICP must bring it back.
+TEST(RealDataTest, IcpRecoversAKnownPoseErrorOnARealScan) {
+  auto full = LoadCloud(kShared + "/pcl/office1.pcd");
+  ASSERT_TRUE(full.ok()) << full.message();
+  auto view = [&](int u0, int u1) {
+    Cloud c;
+    for (int v = 0; v < full->height; v += 3)
+      for (int u = u0; u < u1; u += 3) {
+        const auto& p = full->points[std::size_t(v) * full->width + u];
+        if (p.allFinite()) c.points.push_back(p);
+      }
+    c.width = static_cast<int>(c.points.size());
+    return c;
+  };
+  Cloud a = view(0, full->width * 7 / 10), b = view(full->width * 3 / 10, full->width);
+  ASSERT_GT(a.size(), 5000u);
+  RigidPose err;
+  err.R = Eigen::AngleAxisd(2.0 * M_PI / 180, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();  // office1: y up
+  err.t = Eigen::Vector3d(0.03, 0.0, -0.02);
+  for (auto& p : b.points) p = (err * p.cast<double>()).cast<float>();
+  RegistrationOptions o;
+  o.icp = true;
+  o.icp_max_distance = 0.1;
+  o.icp_iterations = 50;
+  std::vector<RigidPose> refined;
+  auto m = Register({a, b}, o, &refined);
+  ASSERT_TRUE(m.ok()) << m.message();
+  ASSERT_EQ(refined.size(), 2u);
+  const RigidPose residual = refined[1] * err;  // identity when ICP undid the error
+  const double angle = Eigen::AngleAxisd(residual.R).angle() * 180 / M_PI;
+  std::printf("ICP on office1: residual %.1f mm (%.3f %.3f %.3f), %.2f deg (error was 36 mm, 2 deg)\n",
+              1000 * residual.t.norm(), residual.t.x(), residual.t.y(), residual.t.z(), angle);
+  EXPECT_LT(residual.t.norm(), 0.01);
+  EXPECT_LT(angle, 0.5);
 }
 
 }  // namespace

@@ -3,8 +3,11 @@
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/features/normal_3d_omp.h>
 #include <pcl/registration/icp.h>
+#include <pcl/search/kdtree.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -71,26 +74,48 @@ Result<Cloud> Register(std::vector<Cloud> clouds, const RegistrationOptions& o,
     for (const auto& c : clouds) refined->push_back(c.X_WS);
   }
   if (clouds.size() == 1) return std::move(clouds[0]);
+  // Point-to-plane ICP (PCL IterativeClosestPointWithNormals): indoor scans
+  // are mostly planes, on which point-to-point ICP slides and stalls.
+  using PointN = pcl::PointNormal;
   auto to_pcl = [](const Cloud& c) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::PointCloud<PointN>::Ptr pc(new pcl::PointCloud<PointN>);
     for (std::size_t i = 0; i < c.size(); ++i)
-      if (c.valid(i)) pc->push_back(pcl::PointXYZ(c.points[i].x(), c.points[i].y(), c.points[i].z()));
+      if (c.valid(i)) {
+        PointN q;
+        q.x = c.points[i].x();
+        q.y = c.points[i].y();
+        q.z = c.points[i].z();
+        pc->push_back(q);
+      }
     return pc;
+  };
+  auto with_normals = [&](pcl::PointCloud<PointN>::Ptr pc) {
+    pcl::NormalEstimationOMP<PointN, PointN> ne;
+    ne.setInputCloud(pc);
+    ne.setSearchMethod(pcl::search::KdTree<PointN>::Ptr(new pcl::search::KdTree<PointN>));
+    ne.setKSearch(16);
+    ne.compute(*pc);  // fills normal_x/y/z and curvature in place
+    pcl::PointCloud<PointN>::Ptr out(new pcl::PointCloud<PointN>);
+    for (const auto& q : *pc)
+      if (std::isfinite(q.normal_x)) out->push_back(q);
+    return out;
   };
   Cloud out;
   out.source = clouds[0].source + " (+" + std::to_string(clouds.size() - 1) + " registered)";
   out.X_WS = clouds[0].X_WS;
   const bool rgb = std::all_of(clouds.begin(), clouds.end(), [](const Cloud& c) { return c.has_rgb(); });
-  pcl::PointCloud<pcl::PointXYZ>::Ptr scene = to_pcl(clouds[0]);
-  for (std::size_t k = 0; k < clouds.size(); ++k) {
+  pcl::PointCloud<PointN>::Ptr scene = to_pcl(clouds[0]);
+  if (o.icp) scene = with_normals(scene);
+  for (std::size_t k = 1; k < clouds.size(); ++k) {
     Cloud& c = clouds[k];
-    if (k > 0 && o.icp) {
-      pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-      icp.setInputSource(to_pcl(c));
+    if (o.icp) {
+      pcl::IterativeClosestPointWithNormals<PointN, PointN> icp;
+      icp.setInputSource(with_normals(to_pcl(c)));
       icp.setInputTarget(scene);
       icp.setMaxCorrespondenceDistance(o.icp_max_distance);
       icp.setMaximumIterations(o.icp_iterations);
-      pcl::PointCloud<pcl::PointXYZ> aligned;
+      icp.setTransformationEpsilon(1e-10);
+      pcl::PointCloud<PointN> aligned;
       icp.align(aligned);
       if (icp.hasConverged()) {
         const Eigen::Matrix4f M = icp.getFinalTransformation();
@@ -102,9 +127,7 @@ Result<Cloud> Register(std::vector<Cloud> clouds, const RegistrationOptions& o,
         c.X_WS = T * c.X_WS;
         if (refined) (*refined)[k] = c.X_WS;
       }
-      *scene += *to_pcl(c);
-    } else if (k > 0) {
-      *scene += *to_pcl(c);
+      *scene += *with_normals(to_pcl(c));
     }
   }
   // Merge with voxel de-duplication (first point per voxel wins).

@@ -92,7 +92,18 @@ Segmentation Lccp(const Frame& f, const SegmentationOptions& o) {
   for (auto& p : *pc) p.rgba = 0xFF808080u;
   pcl::SupervoxelClustering<PointT> super(static_cast<float>(o.voxel_resolution),
                                           static_cast<float>(o.seed_resolution));
-  super.setUseSingleCameraTransform(f.sensor_origin.isZero(1e-6f));
+  // The single-camera transform maps (x, y, z) to (x/z, y/z, log z): valid only
+  // for points in a camera frame looking along +z. A cloud in world
+  // coordinates (VIEWPOINT rotation, --pose) breaks PCL's octree bounds
+  // assertion with it, so it is used only when every point has z > 0 and the
+  // sensor sits at the origin.
+  bool camera_frame = f.sensor_origin.isZero(1e-6f);
+  for (const auto& p : *pc)
+    if (!(p.z > 0.f)) {
+      camera_frame = false;
+      break;
+    }
+  super.setUseSingleCameraTransform(camera_frame);
   super.setInputCloud(pc);
   super.setNormalCloud(NormalsToPcl(f));
   super.setColorImportance(static_cast<float>(o.color_importance));
@@ -176,13 +187,6 @@ Result<Segmentation> Segment(const Frame& frame, const SegmentationOptions& o) {
                     "(use lccp, region or euclidean)");
       return internal::OrganizedSegment(frame, o);
     case SegmentationMethod::kLccp:
-      // PCL 1.13 (Debian 12) aborts inside SupervoxelClustering::extract with
-      // "double free or corruption" (PCL issues #2598, #5457) in this build;
-      // a crash is not an acceptable answer to a user, so it is opt-in.
-      if (!std::getenv("AFFORD_ALLOW_LCCP"))
-        return Fail("segmentation 'lccp': disabled because PCL 1.13's SupervoxelClustering aborts "
-                    "(double free, PCL issue #5457) in this build; set AFFORD_ALLOW_LCCP=1 to try, "
-                    "or use region");
       return Lccp(frame, o);
     case SegmentationMethod::kRegion: return Region(frame, o);
     case SegmentationMethod::kEuclidean: return Euclidean(frame, o);

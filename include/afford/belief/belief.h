@@ -166,6 +166,15 @@ struct Decision {
 float Gamma(const Decision& dec, float x);
 Mass Decide(const Decision& dec, float x);
 
+// The same decision when x is only a lower bound of the true length L (a
+// primitive that runs out of the observed region along that axis). Model: the
+// visible part is a random window of L, x/L ~ U(0, 1), so P(L > β) = min(1, x/β);
+// with G(β) = max(sigm_{λ,β}(x), min(1, x/β)):
+//   Γ>β = G(β),  Γ<β = 1 − G(β),  Γ∈[β1,β2] = max(0, G(β1) − G(β2)).
+// For β ≤ 0 it is Gamma(). docs/FORMULAS.md ("Open extents").
+float GammaLowerBound(const Decision& dec, float x);
+Mass DecideLowerBound(const Decision& dec, float x);
+
 // ---------------------------------------------------------------------------
 // Belief fields (structure of arrays)
 // ---------------------------------------------------------------------------

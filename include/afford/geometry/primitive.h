@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -91,6 +92,12 @@ struct Primitive {
 
   // Optional: filled by perception.
   FitInfo fit;
+  // open_extent[k]: box.extents[k] is only a lower bound — the primitive runs
+  // out of the observed region (image border, no data, or an occluder in
+  // front) at an end of box axis k. The property functions width/height/depth
+  // then decide with belief::DecideLowerBound. Perception sets it for
+  // organized clouds; primitives JSON keeps it as "open_axes".
+  std::array<bool, 3> open_extent{};
   std::vector<int> inliers;  // indices into the cloud the primitive was fitted to
 
   PrimitiveType type() const { return static_cast<PrimitiveType>(shape.index()); }

@@ -28,6 +28,10 @@ struct PipelineOptions {
   std::optional<Eigen::Vector3d> up;
   // Labels of input points: each input point takes the segment and primitive
   // of the processed point that stands for it (Frame::of_input).
+  // Organized input: mark box extents that are only lower bounds (the
+  // primitive leaves the observed region), Primitive::open_extent. The thesis
+  // preset turns it off.
+  bool open_extents = true;
   int threads = 0;  // applied to every stage (0: all hardware threads)
   Status Validate() const;
 };

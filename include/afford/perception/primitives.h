@@ -48,6 +48,10 @@ struct PrimitiveOptions {
   // fit: points of a patch that are no model's inliers join the nearest of
   // the patch's primitives when within assign_distance (m); 0 disables.
   double assign_distance = 0.03;
+  // Plane boundary polygon: the concave hull (PCL ConcaveHull, alpha
+  // `hull_alpha`) of the projected inliers (SPEC §5); false: the convex hull.
+  bool concave_boundary = true;
+  double hull_alpha = 0.05;        // m
   unsigned seed = 1;
   int threads = 0;
   Status Validate() const;
@@ -65,10 +69,12 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
                                        const PrimitiveOptions& options,
                                        const Eigen::Vector3d& up);
 
-// Plane polygon helpers (exposed for tests). Boundary of 2-D points: a concave
-// hull from an occupancy raster of cell size `cell` (m), simplified; falls
-// back to the convex hull. Counter-clockwise, ≥ 3 vertices if the input spans an area.
+// Plane polygon helpers (exposed for tests). Boundary of 2-D points: the
+// concave hull (PCL ConcaveHull, alpha shape with radius `alpha` (m), of at
+// most ~600 of the points), the largest simple ring; falls back to the convex
+// hull when the alpha shape is degenerate, not simple or loses over half the
+// area. Counter-clockwise, ≥ 3 vertices if the input spans an area.
 std::vector<Eigen::Vector2d> ConvexHull2D(std::vector<Eigen::Vector2d> pts);
-std::vector<Eigen::Vector2d> ConcaveHull2D(const std::vector<Eigen::Vector2d>& pts, double cell);
+std::vector<Eigen::Vector2d> ConcaveHull2D(const std::vector<Eigen::Vector2d>& pts, double alpha);
 
 }  // namespace afford::perception
