@@ -173,6 +173,37 @@ TEST(PipelineTest, OpenExtentsWhereThePrimitiveLeavesTheObservedRegion) {
   EXPECT_GE(cut, 1) << "a cropped box face has an open extent along x";
 }
 
+double PolygonArea(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& u = p[i];
+    const auto& v = p[(i + 1) % p.size()];
+    a += u.x() * v.y() - v.x() * u.y();
+  }
+  return 0.5 * a;
+}
+
+// Plane boundaries: an L-shaped patch (1 m square less a 0.5 m quadrant,
+// 0.75 m²) gets a concave polygon close to its area, not the 0.875 m² convex
+// hull; a square patch keeps its convex hull. Both counter-clockwise.
+TEST(PipelineTest, ConcaveHullFollowsAnLShapedPatch) {
+  std::vector<Eigen::Vector2d> l, sq;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= 100; ++j) {
+      const Eigen::Vector2d p(i * 0.01, j * 0.01);
+      sq.push_back(p);
+      if (p.x() <= 0.5 || p.y() <= 0.5) l.push_back(p);
+    }
+  const auto hull = ConcaveHull2D(l, 0.05);
+  ASSERT_GE(hull.size(), 5u);
+  EXPECT_GT(PolygonArea(hull), 0);
+  EXPECT_NEAR(PolygonArea(hull), 0.75, 0.03);
+  EXPECT_NEAR(PolygonArea(ConvexHull2D(l)), 0.875, 1e-9);
+  const auto square = ConcaveHull2D(sq, 0.05);
+  EXPECT_EQ(square.size(), 4u);
+  EXPECT_NEAR(PolygonArea(square), 1.0, 1e-9);
+}
+
 TEST(PipelineTest, FitsTheCylinder) {
   const Cloud c = RenderScene(true, 2);
   auto p = Perceive(c, DefaultOptions());

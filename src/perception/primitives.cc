@@ -103,16 +103,87 @@ bool IsSimple(const std::vector<Vec2>& poly) {
   return true;
 }
 
+// Douglas-Peucker on the open chain p[lo..hi]: marks the vertices to keep.
+void DouglasPeucker(const std::vector<Vec2>& p, std::size_t lo, std::size_t hi, double tol,
+                    std::vector<char>* keep) {
+  if (hi <= lo + 1) return;
+  const Vec2 a = p[lo], d = p[hi] - p[lo];
+  const double len = d.norm();
+  double worst = -1;
+  std::size_t at = lo;
+  for (std::size_t i = lo + 1; i < hi; ++i) {
+    const Vec2 v = p[i] - a;
+    const double dist = len > 1e-12 ? std::abs(d.x() * v.y() - d.y() * v.x()) / len : v.norm();
+    if (dist > worst) { worst = dist; at = i; }
+  }
+  if (worst <= tol) return;
+  (*keep)[at] = 1;
+  DouglasPeucker(p, lo, at, tol, keep);
+  DouglasPeucker(p, at, hi, tol, keep);
+}
+
+// A closed ring simplified: split at vertex 0 and the vertex farthest from it.
+std::vector<Vec2> SimplifyRing(const std::vector<Vec2>& ring, double tol) {
+  const std::size_t n = ring.size();
+  std::size_t far = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if ((ring[i] - ring[0]).squaredNorm() > (ring[far] - ring[0]).squaredNorm()) far = i;
+  std::vector<Vec2> p(ring);
+  p.push_back(ring[0]);
+  std::vector<char> keep(p.size(), 0);
+  keep[0] = keep[far] = keep[n] = 1;
+  DouglasPeucker(p, 0, far, tol, &keep);
+  DouglasPeucker(p, far, n, tol, &keep);
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i]) out.push_back(p[i]);
+  return out;
+}
+
 }  // namespace
 
 std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
   std::vector<Vec2> convex = ConvexHull2D(pts);
   if (pts.size() < 8 || convex.size() < 3) return convex;
+  // Occupancy raster of the points (cell alpha/4, ≤ 512² cells), first point per cell.
+  const double area = std::abs(SignedArea(convex));
+  Eigen::AlignedBox2d box;
+  for (const Vec2& v : convex) box.extend(v);
+  double cell = 0.25 * alpha, perimeter = 0;
+  for (std::size_t i = 0; i < convex.size(); ++i) perimeter += (convex[(i + 1) % convex.size()] - convex[i]).norm();
+  const Vec2 size = box.sizes();
+  while (size.x() / cell * (size.y() / cell) > 262144.0) cell *= 2;
+  const int nx = static_cast<int>(size.x() / cell) + 1, ny = static_cast<int>(size.y() / cell) + 1;
+  std::vector<int> first(static_cast<std::size_t>(nx) * ny, -1);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int ix = std::min(nx - 1, static_cast<int>((pts[i].x() - box.min().x()) / cell));
+    const int iy = std::min(ny - 1, static_cast<int>((pts[i].y() - box.min().y()) / cell));
+    int& f = first[static_cast<std::size_t>(iy) * nx + ix];
+    if (f < 0) { f = static_cast<int>(i); ++n; }
+  }
+  // Nearly convex point sets (most box faces and table tops) keep the convex
+  // hull: the raster, less the half cell that rasterising adds along the
+  // boundary, covers at least 90 % of it. This skips qhull for them (about
+  // 0.6 ms per plane).
+  if (static_cast<double>(n) * cell * cell - 0.5 * perimeter * cell >= 0.9 * area) return convex;
+  // qhull gets every boundary cell's point (a cell with an empty 8-neighbour)
+  // and interior cells on a lattice no coarser than alpha, so the alpha shape
+  // keeps the boundary at raster resolution without all the points.
+  const int stride = std::max(1, static_cast<int>(alpha / cell));
   pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
-  // At most ~600 points: the hull of a subsample is enough for a boundary.
-  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 600);
-  for (std::size_t i = 0; i < pts.size(); i += stride)
-    pc->push_back(pcl::PointXYZ(static_cast<float>(pts[i].x()), static_cast<float>(pts[i].y()), 0.f));
+  auto occupied = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < nx && y < ny && first[static_cast<std::size_t>(y) * nx + x] >= 0;
+  };
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      const int f = first[static_cast<std::size_t>(y) * nx + x];
+      if (f < 0) continue;
+      bool keep = x % stride == 0 && y % stride == 0;
+      for (int dy = -1; dy <= 1 && !keep; ++dy)
+        for (int dx = -1; dx <= 1 && !keep; ++dx) keep = !occupied(x + dx, y + dy);
+      if (keep) pc->push_back(pcl::PointXYZ(static_cast<float>(pts[f].x()), static_cast<float>(pts[f].y()), 0.f));
+    }
   pcl::ConcaveHull<pcl::PointXYZ> ch;
   ch.setInputCloud(pc);
   ch.setAlpha(alpha);
@@ -132,6 +203,12 @@ std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
     if (poly.size() >= 2 && poly.front() == poly.back()) poly.pop_back();
     const double a = std::abs(SignedArea(poly));
     if (poly.size() >= 3 && a > best_area) { best_area = a; best = std::move(poly); }
+  }
+  // Douglas-Peucker (tolerance one raster cell) keeps the polygon short: the
+  // grasp-volume extents cost grows with its vertex count.
+  if (best.size() > 8) {
+    std::vector<Vec2> simple = SimplifyRing(best, cell);
+    if (simple.size() >= 3 && IsSimple(simple)) best = std::move(simple);
   }
   // A hull that lost most of the area, or is not simple, is worse than the convex one.
   if (best.size() < 3 || best_area < 0.5 * std::abs(SignedArea(convex)) || best.size() > 400 ||

@@ -32,7 +32,7 @@ const std::string kShared = AFFORD_SHARED_DATA_DIR;
 constexpr double kFloorWov = 0.95;
 constexpr double kFloorWovObjects = 0.86;
 constexpr double kFloorMatch = 0.82;
-constexpr double kFloorPushable = 0.75;    // measured 40/48 = 0.83 (objects with >= 1500 points)
+constexpr double kFloorPushable = 0.75;    // measured 39/48 = 0.81 (objects with >= 1500 points)
 
 std::vector<std::string> Files(const std::string& sub) {
   std::vector<std::string> f;
