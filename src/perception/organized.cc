@@ -114,6 +114,15 @@ struct UnionFind {
   }
 };
 
+// The 4-neighbours of a grid cell (left, right, up, down), −1 off the grid.
+inline void GridNeighbors(int cell, int gw, int gh, int nb[4]) {
+  const int r = cell / gw, c = cell % gw;
+  nb[0] = c > 0 ? cell - 1 : -1;
+  nb[1] = c + 1 < gw ? cell + 1 : -1;
+  nb[2] = r > 0 ? cell - gw : -1;
+  nb[3] = r + 1 < gh ? cell + gw : -1;
+}
+
 }  // namespace
 
 std::vector<int> FillAndMerge(const Frame& f, std::vector<int>* cell_label, int labels,
@@ -141,10 +150,9 @@ std::vector<int> FillAndMerge(const Frame& f, std::vector<int>* cell_label, int 
     while (!q.empty()) {
       const int cell = q.front();
       q.pop_front();
-      const int r = cell / gw, c = cell % gw;
       const int a = id_at(cell);
-      const int nb[4] = {c > 0 ? cell - 1 : -1, c + 1 < gw ? cell + 1 : -1, r > 0 ? cell - gw : -1,
-                         r + 1 < gh ? cell + gw : -1};
+      int nb[4];
+      GridNeighbors(cell, gw, gh, nb);
       for (int nc : nb) {
         if (nc < 0 || cell_patch[nc] >= 0) continue;
         const int b = id_at(nc);
@@ -267,10 +275,9 @@ Segmentation OrganizedSegment(const Frame& f, const SegmentationOptions& o) {
       const int cell = stack.back();
       stack.pop_back();
       ++size;
-      const int r = cell / gw, c = cell % gw;
       const int a = id_at(cell);
-      const int nb[4] = {c > 0 ? cell - 1 : -1, c + 1 < gw ? cell + 1 : -1, r > 0 ? cell - gw : -1,
-                         r + 1 < gh ? cell + gw : -1};
+      int nb[4];
+      GridNeighbors(cell, gw, gh, nb);
       for (int nc : nb) {
         if (nc < 0 || cell_patch[nc] >= 0) continue;
         const int b = id_at(nc);

@@ -86,6 +86,16 @@ int Densify(std::vector<int>* labels) {
   return static_cast<int>(m.size());
 }
 
+// PCL cluster lists -> per-point segment ids (dense, −1: in no cluster).
+Segmentation FromClusters(const std::vector<pcl::PointIndices>& clusters, std::size_t points) {
+  Segmentation seg;
+  seg.segment.assign(points, -1);
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    for (int i : clusters[c].indices) seg.segment[i] = static_cast<int>(c);
+  seg.segments = Densify(&seg.segment);
+  return seg;
+}
+
 Segmentation Lccp(const Frame& f, const SegmentationOptions& o) {
   using PointT = pcl::PointXYZRGBA;
   auto pc = ToPcl<PointT>(f);
@@ -148,12 +158,7 @@ Segmentation Region(const Frame& f, const SegmentationOptions& o) {
   rg.setResidualTestFlag(false);
   std::vector<pcl::PointIndices> clusters;
   rg.extract(clusters);
-  Segmentation seg;
-  seg.segment.assign(f.points.size(), -1);
-  for (std::size_t c = 0; c < clusters.size(); ++c)
-    for (int i : clusters[c].indices) seg.segment[i] = static_cast<int>(c);
-  seg.segments = Densify(&seg.segment);
-  return seg;
+  return FromClusters(clusters, f.points.size());
 }
 
 Segmentation Euclidean(const Frame& f, const SegmentationOptions& o) {
@@ -168,12 +173,7 @@ Segmentation Euclidean(const Frame& f, const SegmentationOptions& o) {
   ec.setInputCloud(pc);
   std::vector<pcl::PointIndices> clusters;
   ec.extract(clusters);
-  Segmentation seg;
-  seg.segment.assign(f.points.size(), -1);
-  for (std::size_t c = 0; c < clusters.size(); ++c)
-    for (int i : clusters[c].indices) seg.segment[i] = static_cast<int>(c);
-  seg.segments = Densify(&seg.segment);
-  return seg;
+  return FromClusters(clusters, f.points.size());
 }
 
 }  // namespace
