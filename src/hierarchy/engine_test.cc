@@ -188,6 +188,27 @@ TEST_F(Fixture, BodyScaling) {
   EXPECT_LT(walkman.stats[Node("Hold")].max_e, 0.1f);
 }
 
+// A 0.9 m x 0.6 m table top is Movable by its visible box; marked as leaving
+// the observed region (open extents), its size is a lower bound: Fixed is
+// believed (P(L > 1 m) = 0.9 per open axis) and it supports.
+TEST_F(Fixture, OpenExtentsDecideSizeAsALowerBound) {
+  auto top = Board(1, 0.9, 0.6, 0.03);
+  auto s = *sampling::Sample(top, {});
+  auto ev = Evaluator::Create(h, robot, {});
+  ASSERT_TRUE(ev.ok());
+  const auto closed = ev->Evaluate(top, s);
+  EXPECT_GT(belief::Expected(closed.primitive_values[Node("Movable")]), 0.5f);
+  EXPECT_LT(closed.stats[Node("Support")].max_e, 0.5f);
+  for (int k = 0; k < 3; ++k)
+    if (top.box.extents[k] > 0.5) top.open_extent[k] = true;
+  const auto open = ev->Evaluate(top, s);
+  const belief::Mass fixed = open.primitive_values[Node("Fixed")];
+  // Or over the two open axes (b = 0.9·0.9 and 0.9·0.6) and the closed thickness.
+  EXPECT_NEAR(fixed.b, 1 - (1 - 0.81) * (1 - 0.54), 1e-3);
+  EXPECT_GT(open.stats[Node("Support")].max_e, 0.5f);
+  EXPECT_LT(belief::Expected(open.primitive_values[Node("Movable")]), 0.5f);
+}
+
 TEST_F(Fixture, RejectsBadOptions) {
   EvaluationOptions o;
   o.pair_rotation_stride = 0;
