@@ -28,6 +28,13 @@ function(afford_add_test NAME)
   if(ARG_LABELS)
     set_tests_properties(${NAME} PROPERTIES LABELS "${ARG_LABELS}")
   endif()
+  if(AFFORD_SANITIZE MATCHES "address")
+    # PCL's point clouds are allocated by Eigen's aligned operator new (malloc)
+    # inside PCL and released by plain operator delete in our instantiations:
+    # the same memory functions in glibc, but ASan reports the pairing
+    # (docs/PERCEPTION.md, "Eigen alignment"). Every other check stays on.
+    set_tests_properties(${NAME} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+  endif()
 endfunction()
 
 # afford_add_benchmark(NAME SOURCES ... DEPS ...)
