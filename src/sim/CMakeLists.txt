@@ -1,0 +1,10 @@
+# Simulation stage: MJCF worlds through MuJoCo, the simulated depth camera,
+# the hands, reachability and the validation actions (SPEC §11).
+find_package(mujoco 2.2 REQUIRED)
+
+afford_add_library(sim
+  SOURCES
+    world.cc
+  DEPS afford::core Eigen3::Eigen mujoco::mujoco)
+
+afford_add_test(sim_world_test SOURCES world_test.cc DEPS afford::sim LABELS sim)
