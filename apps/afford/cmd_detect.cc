@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "afford/fusion/free_space.h"
 #include "afford/hierarchy/engine.h"
 #include "afford/io/affordances_json.h"
 #include "afford/io/primitives_json.h"
@@ -17,7 +18,7 @@ namespace afford::cmd {
 int Detect(int argc, char** argv) {
   std::vector<std::string> files;
   std::string out_dir;
-  bool all = false;
+  bool all = false, free_space = false;
   PerceptionArgs pa;
   CommonEvaluationArgs common;
   cli::Parser p("afford detect",
@@ -31,6 +32,10 @@ int Detect(int argc, char** argv) {
   pa.Register(p, true);
   common.Register(p);
   p.Flag("--all", "evaluate every affordance, bimanual included", &all);
+  p.Flag("--free-space",
+         "refute prismatic grasps whose hand volume would pass through observed points\n"
+         "(corners, inner edges; docs/FUSION.md \"Free space\")",
+         &free_space);
   p.Option("--out", "DIR", "write primitives.json, affordances.json and cloud.ply here", &out_dir);
   if (int rc = p.Parse(argc, argv)) return cli::Done(rc);
   if (files.empty() && pa.poses.empty()) return cli::Fail("detect: no input clouds (see afford detect --help)");
@@ -63,6 +68,14 @@ int Detect(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   auto eval = hierarchy::EvaluateScene(setup->hierarchy, setup->robot, scene.primitives, setup->options);
   if (!eval) return cli::Fail(eval.message());
+  fusion::FreeSpaceSummary fs;
+  if (free_space) {
+    const fusion::PointSet points(cloud->points);
+    auto r = fusion::ApplyFreeSpace(setup->hierarchy, setup->robot, setup->options, scene.primitives,
+                                    points, {}, &*eval);
+    if (!r) return cli::Fail(r.message());
+    fs = *r;
+  }
   const double aff_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
@@ -78,6 +91,9 @@ int Detect(int argc, char** argv) {
               "(sampling %.1f) | total %.1f\n\n",
               load_ms, t.preprocess_ms, t.segment_ms, t.primitives_ms, aff_ms, eval->sampling_ms,
               load_ms + t.total_ms() + aff_ms);
+  if (free_space)
+    std::printf("free space: %zu of %zu hypothesised prismatic grasps refuted on %zu primitives (%.1f ms)\n\n",
+                fs.blocked, fs.checked, fs.primitives, fs.ms);
   const std::vector<std::string> columns = all ? std::vector<std::string>{} : setup->options.only;
   std::fputs(io::FormatAffordanceTable(setup->hierarchy, scene, *eval, columns).c_str(), stdout);
 

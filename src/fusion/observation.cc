@@ -69,6 +69,7 @@ std::string_view ToString(Source s) {
     case Source::kValidation: return "validation";
     case Source::kExpert: return "expert";
     case Source::kSimulation: return "simulation";
+    case Source::kFreeSpace: return "free-space";
   }
   return "validation";
 }
@@ -78,7 +79,9 @@ Result<Source> SourceFromString(std::string_view s) {
   if (s == "validation") return Source::kValidation;
   if (s == "expert") return Source::kExpert;
   if (s == "simulation") return Source::kSimulation;
-  return Fail("unknown observation source '", s, "' (expected visual, validation, expert or simulation)");
+  if (s == "free-space") return Source::kFreeSpace;
+  return Fail("unknown observation source '", s,
+              "' (expected visual, validation, expert, simulation or free-space)");
 }
 
 std::string_view ToString(RegionShape s) {
@@ -208,11 +211,16 @@ Status CheckObservation(const SceneCatalog& catalog, const Observation& o) {
 
 // ---------------------------------------------------------------------------
 
-ContactIndex::ContactIndex(const sampling::Sampling& s, float cell) : cell_(cell), built_(true) {
-  const std::size_t c = s.contacts();
+ContactIndex::ContactIndex(const sampling::Sampling& s, float cell)
+    : ContactIndex(s.cx, s.cy, s.cz, cell) {}
+
+ContactIndex::ContactIndex(std::span<const float> x, std::span<const float> y,
+                           std::span<const float> z, float cell)
+    : cell_(cell), built_(true) {
+  const std::size_t c = x.size();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> kc(c);
   for (std::size_t i = 0; i < c; ++i)
-    kc[i] = {CellKey(CellOf(s.cx[i], cell), CellOf(s.cy[i], cell), CellOf(s.cz[i], cell)),
+    kc[i] = {CellKey(CellOf(x[i], cell), CellOf(y[i], cell), CellOf(z[i], cell)),
              static_cast<std::uint32_t>(i)};
   std::sort(kc.begin(), kc.end());
   order_.resize(c);
@@ -228,17 +236,25 @@ ContactIndex::ContactIndex(const sampling::Sampling& s, float cell) : cell_(cell
 
 void ContactIndex::Query(const sampling::Sampling& s, const std::array<float, 3>& p, float radius,
                          std::vector<std::uint32_t>* out) const {
+  Query(s.cx, s.cy, s.cz, p, radius, out);
+}
+
+void ContactIndex::Query(std::span<const float> x, std::span<const float> y,
+                         std::span<const float> z, const std::array<float, 3>& p, float radius,
+                         std::vector<std::uint32_t>* out) const {
   const std::size_t first = out->size();
   const float r2 = radius * radius;
+  auto near = [&](std::uint32_t c) {
+    const float dx = x[c] - p[0], dy = y[c] - p[1], dz = z[c] - p[2];
+    return dx * dx + dy * dy + dz * dz <= r2;
+  };
   const std::int64_t x0 = CellOf(p[0] - radius, cell_), x1 = CellOf(p[0] + radius, cell_);
   const std::int64_t y0 = CellOf(p[1] - radius, cell_), y1 = CellOf(p[1] + radius, cell_);
   const std::int64_t z0 = CellOf(p[2] - radius, cell_), z1 = CellOf(p[2] + radius, cell_);
   // A huge radius relative to the cell: scan linearly instead.
   if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > static_cast<std::int64_t>(keys_.size())) {
-    for (std::uint32_t c = 0; c < s.contacts(); ++c) {
-      const float dx = s.cx[c] - p[0], dy = s.cy[c] - p[1], dz = s.cz[c] - p[2];
-      if (dx * dx + dy * dy + dz * dz <= r2) out->push_back(c);
-    }
+    for (std::uint32_t c = 0; c < x.size(); ++c)
+      if (near(c)) out->push_back(c);
     return;
   }
   for (std::int64_t ix = x0; ix <= x1; ++ix)
@@ -248,11 +264,8 @@ void ContactIndex::Query(const sampling::Sampling& s, const std::array<float, 3>
         auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
         if (it == keys_.end() || *it != key) continue;
         const std::size_t k = static_cast<std::size_t>(it - keys_.begin());
-        for (std::uint32_t j = begin_[k]; j < begin_[k + 1]; ++j) {
-          const std::uint32_t c = order_[j];
-          const float dx = s.cx[c] - p[0], dy = s.cy[c] - p[1], dz = s.cz[c] - p[2];
-          if (dx * dx + dy * dy + dz * dz <= r2) out->push_back(c);
-        }
+        for (std::uint32_t j = begin_[k]; j < begin_[k + 1]; ++j)
+          if (near(order_[j])) out->push_back(order_[j]);
       }
   std::sort(out->begin() + static_cast<std::ptrdiff_t>(first), out->end());
 }

@@ -205,5 +205,20 @@ TEST(Polygon, ChordAndContainment) {
   EXPECT_TRUE(polygon::IsSimple(L));
 }
 
+TEST(Properties, SolidDistanceIsZeroInsideAndEuclideanOutside) {
+  auto bar = MakePrimitive(1, Cylinder{{0, 0, 1}, {1, 0, 0}, 0.02, 1.0});
+  auto ball = MakePrimitive(2, Sphere{{0, 0, 0}, 0.1});
+  auto slab = MakePrimitive(3, Plane{Vec3::UnitZ(), 0.5, {{0, 0, 0.5}, {1, 0, 0.5}, {1, 1, 0.5}}, 0.02});
+  ASSERT_TRUE(bar.ok() && ball.ok() && slab.ok());
+  EXPECT_EQ(SolidDistance(*bar, {0.3, 0.0, 1.01}), 0.0);           // inside the bar
+  EXPECT_NEAR(SolidDistance(*bar, {0.3, 0.0, 1.05}), 0.03, 1e-12);  // above it
+  EXPECT_NEAR(SolidDistance(*bar, {0.8, 0.0, 1.0}), 0.3, 1e-12);    // beyond its end cap
+  EXPECT_NEAR(SolidDistance(*bar, {0.8, 0.0, 1.06}), std::hypot(0.3, 0.04), 1e-12);
+  EXPECT_EQ(SolidDistance(*ball, {0.05, 0, 0}), 0.0);
+  EXPECT_NEAR(SolidDistance(*ball, {0, 0.3, 0}), 0.2, 1e-12);
+  EXPECT_EQ(SolidDistance(*slab, {5, 5, 0.505}), 0.0);  // unbounded in the plane
+  EXPECT_NEAR(SolidDistance(*slab, {0.5, 0.5, 0.45}), 0.04, 1e-12);
+}
+
 }  // namespace
 }  // namespace afford::geometry

@@ -153,4 +153,22 @@ double PairUpAngle(const Eigen::Isometry3d& x1, const Eigen::Isometry3d& x2, con
   return std::min(a, std::numbers::pi - a);
 }
 
+double SolidDistance(const Primitive& p, const Vec3& q) {
+  struct Visit {
+    const Vec3& q;
+    double operator()(const Plane& s) const {
+      return std::max(0.0, std::abs(s.normal.dot(q) - s.offset) - s.thickness / 2);
+    }
+    double operator()(const Cylinder& s) const {
+      const Vec3 d = q - s.point;
+      const double axial = s.axis.dot(d);
+      const double radial = std::max(0.0, (d - axial * s.axis).norm() - s.radius);
+      const double beyond = std::max(0.0, std::abs(axial) - s.length / 2);
+      return std::hypot(radial, beyond);
+    }
+    double operator()(const Sphere& s) const { return std::max(0.0, (q - s.center).norm() - s.radius); }
+  };
+  return std::visit(Visit{q}, p.shape);
+}
+
 }  // namespace afford::geometry

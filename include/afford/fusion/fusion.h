@@ -75,8 +75,9 @@ std::string_view ToString(ObservationKind k);  // "selective", "pair", "region",
 Result<ObservationKind> ObservationKindFromString(std::string_view s);
 
 // Who produced the evidence.
-enum class Source { kVisual, kValidation, kExpert, kSimulation };
-std::string_view ToString(Source s);  // "visual", "validation", "expert", "simulation"
+enum class Source { kVisual, kValidation, kExpert, kSimulation, kFreeSpace };
+// "visual", "validation", "expert", "simulation", "free-space"
+std::string_view ToString(Source s);
 Result<Source> SourceFromString(std::string_view s);
 
 // An end-effector pose X_WE: position t (m, world) and rotation q = (w, x, y, z).
@@ -174,10 +175,16 @@ class ContactIndex {
   ContactIndex() = default;
   // cell: grid cell size (m), > 0.
   ContactIndex(const sampling::Sampling& s, float cell);
+  // The same over any point set given as coordinate arrays (N each).
+  ContactIndex(std::span<const float> x, std::span<const float> y, std::span<const float> z,
+               float cell);
   // Appends to *out the contacts c of `s` (the sampling it was built from)
   // with |p_c − p| ≤ radius, in increasing c.
   void Query(const sampling::Sampling& s, const std::array<float, 3>& p, float radius,
              std::vector<std::uint32_t>* out) const;
+  // The same over the point arrays the index was built from.
+  void Query(std::span<const float> x, std::span<const float> y, std::span<const float> z,
+             const std::array<float, 3>& p, float radius, std::vector<std::uint32_t>* out) const;
   bool built() const { return built_; }
 
  private:

@@ -63,4 +63,9 @@ double PairAngle(const Eigen::Isometry3d& x1, const Eigen::Isometry3d& x2);
 double PairUpAngle(const Eigen::Isometry3d& x1, const Eigen::Isometry3d& x2,
                    const Vec3& up = Vec3::UnitZ());
 
+// Distance (m) from point q to the primitive taken as a solid, 0 inside:
+// planes: the slab |n·p − offset| ≤ thickness/2 (unbounded in the plane);
+// cylinders: the finite solid cylinder (radius, length); spheres: the ball.
+double SolidDistance(const Primitive& p, const Vec3& q);
+
 }  // namespace afford::geometry
