@@ -53,6 +53,13 @@ TEST(CloudIoTest, LoadsEverySharedScan) {
       if (e.path().extension() != ".pcd") continue;
       auto c = LoadCloud(e.path().string());
       ASSERT_TRUE(c.ok()) << c.message();
+      ++n;
+      if (e.path().filename() == "room_scan2.pcd") {  // a laser scan: one row, no holes
+        EXPECT_FALSE(c->organized());
+        EXPECT_EQ(c->size(), 112624u);
+        EXPECT_EQ(c->finite(), c->size());
+        continue;
+      }
       EXPECT_EQ(c->width, 640);
       EXPECT_EQ(c->height, 480);
       EXPECT_TRUE(c->organized());
@@ -63,10 +70,9 @@ TEST(CloudIoTest, LoadsEverySharedScan) {
       std::size_t nan = 0;
       for (std::size_t i = 0; i < c->size(); ++i) nan += !c->valid(i);
       EXPECT_EQ(nan, c->dropped);
-      ++n;
     }
   }
-  EXPECT_EQ(n, 19);
+  EXPECT_EQ(n, 20);
 }
 
 TEST(CloudIoTest, ViewpointIsAppliedAsSensorToWorld) {
