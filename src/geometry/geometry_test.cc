@@ -62,6 +62,24 @@ TEST(Primitive, OrientationMeaningIsCorrected) {
   EXPECT_NEAR(MakePrimitive(3, vpipe)->up_angle, kPi / 2, 1e-9);  // vertical pipe is Vertical
   EXPECT_NEAR(MakePrimitive(4, hpipe)->up_angle, 0.0, 1e-9);
   EXPECT_NEAR(UpAngle(*wall), kPi / 2, 1e-9);
+  // A sphere has no orientation (DECISIONS 17): up(p) is undefined.
+  EXPECT_TRUE(std::isnan(MakePrimitive(5, Sphere{{0, 0, 1}, 0.5})->up_angle));
+  EXPECT_TRUE(std::isnan(UpAngle(*MakePrimitive(6, Sphere{{0, 0, 1}, 0.5}))));
+}
+
+// FORMULAS.md: the 32-gon valve wheel (bench scenes, demo scene) has the
+// isoperimetric quotient of a regular 32-gon, π/(32·tan(π/32)) = 0.99679.
+TEST(Primitive, CircularityOfTheValve32Gon) {
+  Plane valve;
+  valve.normal = -Vec3::UnitX();
+  for (int i = 0; i < 32; ++i)
+    valve.polygon.push_back({2.9, 0.13 * std::cos(2 * kPi * i / 32), 1.2 + 0.13 * std::sin(2 * kPi * i / 32)});
+  valve.thickness = 0.025;
+  auto v = MakePrimitive(1, valve);
+  ASSERT_TRUE(v.ok()) << v.message();
+  const double expected = kPi / (32 * std::tan(kPi / 32));
+  EXPECT_NEAR(expected, 0.99679, 5e-6);
+  EXPECT_NEAR(v->circularity, expected, 1e-9);
 }
 
 TEST(Primitive, CircularityOfDiscSquareAndCylinders) {

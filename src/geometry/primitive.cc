@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "afford/geometry/properties.h"
@@ -147,7 +148,9 @@ Status FinishSphere(Primitive& p, Sphere& s, const Vec3&) {
   p.box.axes.setIdentity();
   p.box.extents = Vec3::Constant(2 * s.radius);
   p.circularity = 1.0;
-  p.up_angle = 0.0;
+  // A sphere has no orientation: neither Vertical nor Horizontal is evidenced
+  // (the engine decides a NaN property as vacuous; DECISIONS 17).
+  p.up_angle = std::numeric_limits<double>::quiet_NaN();
   return {};
 }
 

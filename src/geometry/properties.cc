@@ -19,7 +19,13 @@ double UpAngle(const Primitive& p, const Vec3& up) {
   if (const Plane* pl = p.plane()) return std::acos(std::min(1.0, std::abs(pl->normal.dot(u))));
   if (const Cylinder* c = p.cylinder())
     return std::numbers::pi / 2 - std::acos(std::min(1.0, std::abs(c->axis.dot(u))));
-  return 0.0;
+  return std::numeric_limits<double>::quiet_NaN();  // a sphere has no orientation
+}
+
+double Area(const Primitive& p) {
+  if (p.plane()) return p.frame.area;
+  if (const Cylinder* c = p.cylinder()) return 2 * std::numbers::pi * c->radius * c->length;
+  return 4 * std::numbers::pi * p.sphere()->radius * p.sphere()->radius;
 }
 
 double Circularity(const Primitive& p) { return p.circularity; }

@@ -87,7 +87,7 @@ struct Primitive {
   // Derived by MakePrimitive (do not edit by hand; call MakePrimitive again).
   OrientedBox box;
   double circularity = 0;  // circular(p) ∈ [0, 1]
-  double up_angle = 0;     // up(p) ∈ [0, π/2], see properties.h
+  double up_angle = 0;     // up(p) ∈ [0, π/2], see properties.h; NaN for spheres (no orientation)
   PlaneFrame frame;        // planes only
 
   // Optional: filled by perception.

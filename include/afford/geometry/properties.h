@@ -22,10 +22,15 @@ double Depth(const Primitive& p);
 // up(p) ∈ [0, π/2]: the angle between the world up vector u and the line of
 // the primitive's surface normal, taking for curved primitives the normal most
 // aligned with u. Planes: angle(line(n), u); cylinders: π/2 − angle(line(axis), u);
-// spheres: 0. Meaning (SPEC §5, corrected from the thesis): up ≈ 0 is
+// spheres: NaN — no orientation, so the hierarchy's Vertical and Horizontal
+// are vacuous on a sphere (DECISIONS 17). Meaning (SPEC §5, corrected from the thesis): up ≈ 0 is
 // Horizontal (a floor, a horizontal pipe), up ≈ π/2 is Vertical (a wall, a
 // vertical pipe).
 double UpAngle(const Primitive& p, const Vec3& up = Vec3::UnitZ());
+
+// Surface area (m²): planes one side of the polygon; cylinders the lateral
+// surface 2πrl; spheres 4πr².
+double Area(const Primitive& p);
 
 // circular(p) ∈ [0, 1]. Planes: isoperimetric quotient 4πA/P² of the boundary
 // polygon (1 for a disc, π/4 for a square). Spheres: 1. Cylinders: how
