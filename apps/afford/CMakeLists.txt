@@ -9,6 +9,8 @@ add_executable(afford
   cmd_eval_synthetic.cc
   cmd_memory.cc
   cmd_validate_next.cc
+  cmd_eval_table42.cc
+  cmd_eval_ceilings.cc
 )
 target_link_libraries(afford PRIVATE afford::io afford::hierarchy afford::perception
                       afford::fusion afford::memory afford::selection afford::evaluation)

@@ -2,9 +2,11 @@
 // bundled demo scene (issue: foundation, item 7) and the command line's
 // behaviour on good and bad input.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -110,13 +112,24 @@ TEST_F(Demo, HoldAndPrismaticGraspOnTheHandrail) {
   const auto e = Evaluate("armar3");
   EXPECT_PRESENT(e, "handrail", "Hold");
   EXPECT_PRESENT(e, "handrail", "G-Prismatic");
-  // Bi-Hold ANDs eight η = 0.9 leaves (G-Prismatic twice per hand, Feasible,
-  // Fixed): b ≤ 0.53·0.73·0.73 ≈ 0.28 with d ≈ 0, so E(a+) tops out near
-  // 0.64 even where everything fits. "Present" for it: above ½ and > 0.6.
-  const auto& bh = Stat(e, "handrail", "Bi-Hold");
-  EXPECT_GT(bh.max_e, 0.6f);
-  EXPECT_GT(bh.above_half, 0u);
+  // Bi-Hold (distinct composition, the default) ANDs each of G-Prismatic(x1),
+  // G-Prismatic(x2), Feasible's two leaves and Fixed once: b ≤ 0.9⁷ ≈ 0.48
+  // for a rail, E(a+) ≤ 0.74 (`afford eval ceilings`).
+  EXPECT_PRESENT(e, "handrail", "Bi-Hold");
+  EXPECT_LE(Stat(e, "handrail", "Bi-Hold").max_e, 0.5f * (1 + std::pow(0.9f, 7)) + 1e-5f);
   EXPECT_LT(Stat(e, "pipe", "Bi-Hold").max_e, 0.2f);
+  // Table A.2 as written (--composition literal) counts G-Prismatic and Fixed
+  // twice: b ≤ 0.53·0.73·0.73 ≈ 0.28, E(a+) ≤ 0.64 even where everything fits.
+  hierarchy::EvaluationOptions o;
+  o.composition = hierarchy::Composition::kLiteral;
+  const auto lit = *hierarchy::EvaluateScene(*h_, *hierarchy::LoadEmbodiment("armar3"), scene_->primitives, o);
+  const auto& bh = Stat(lit, "handrail", "Bi-Hold");
+  EXPECT_GT(bh.max_e, 0.6f);
+  EXPECT_LE(bh.max_e, 0.5f * (1 + std::pow(0.9f, 12)) + 1e-5f);
+  EXPECT_GT(bh.above_half, 0u);
+  // Distinct: Bi-Hold = Bi-G-Prismatic ∧ Fixed, never above Bi-G-Prismatic.
+  EXPECT_LE(Stat(e, "handrail", "Bi-Hold").above_half, Stat(e, "handrail", "Bi-G-Prismatic").above_half);
+  EXPECT_GT(Stat(e, "handrail", "Bi-Hold").mean_e(), bh.mean_e() + 0.05);
 }
 
 TEST_F(Demo, LiftAndPullOnThePipeButNoHold) {

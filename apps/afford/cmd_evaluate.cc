@@ -45,9 +45,13 @@ int Evaluate(int argc, char** argv) {
   std::printf("afford evaluate: %s, robot %s (beta_L %.3f, beta_B %.3f, beta_A %.3f, beta_F %.3f, beta_sh %.3f m)\n",
               primitives_path.c_str(), setup->robot.name.c_str(), setup->robot.beta_L, setup->robot.beta_B,
               setup->robot.beta_A, setup->robot.beta_F, setup->robot.beta_sh);
-  std::printf("sampling: step %.3f m, %d rotations; %zu primitives, %zu poses\n\n",
+  std::printf("sampling: step %.3f m, %d rotations; %zu primitives, %zu poses\n",
               setup->options.sampling.step, setup->options.sampling.rotations, scene->primitives.size(),
               eval->total_poses());
+  std::printf("composition: %s%s\n\n", std::string(hierarchy::ToString(setup->options.composition)).c_str(),
+              setup->options.composition == hierarchy::Composition::kDistinct
+                  ? " (repeated operands of a rule once; --composition literal: Table A.2 as written)"
+                  : " (Table A.2 as written)");
   std::fputs(io::FormatAffordanceTable(setup->hierarchy, *scene, *eval).c_str(), stdout);
   std::printf("time: sampling %.1f ms, evaluation %.1f ms (extents %.1f, unimanual %.1f, bimanual %.1f ms summed over primitives)\n",
               eval->sampling_ms, eval->evaluation_ms, eval->extents_ms, eval->unimanual_ms, eval->bimanual_ms);

@@ -12,5 +12,7 @@ int Memory(int argc, char** argv);            // afford memory ...      (cmd_mem
 int ValidateNext(int argc, char** argv);      // afford validate-next   (cmd_validate_next.cc)
 int BenchPerception(int argc, char** argv);   // afford bench perception (cmd_bench_perception.cc)
 int BenchHierarchy(int argc, char** argv);    // afford bench hierarchy (cmd_bench_hierarchy.cc)
+int EvalTable42(int argc, char** argv);       // afford eval table42    (cmd_eval_table42.cc)
+int EvalCeilings(int argc, char** argv);      // afford eval ceilings   (cmd_eval_ceilings.cc)
 
 }  // namespace afford::cmd

@@ -31,6 +31,10 @@ constexpr Command kCommands[] = {
      "per-stage perception timings against a PCL baseline"},
     {"bench", "hierarchy", afford::cmd::BenchHierarchy,
      "throughput of the affordance hierarchy evaluation"},
+    {"eval", "table42", afford::cmd::EvalTable42,
+     "thesis Table 4.2's sampling sizes on scenes of the same areas"},
+    {"eval", "ceilings", afford::cmd::EvalCeilings,
+     "the highest belief each affordance can reach, per composition"},
 };
 
 void PrintHelp() {

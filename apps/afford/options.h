@@ -29,6 +29,8 @@ struct CommonEvaluationArgs {
   long best = 5;
   long max_pairs = 1000000;
   bool no_bimanual = false;
+  std::string composition = "distinct";
+  bool two_sided = false;
 
   void Register(cli::Parser& p) {
     p.Option("--robot", "NAME|FILE", "human, armar3 (default), armar4, walkman, or a robot file", &robot);
@@ -42,6 +44,10 @@ struct CommonEvaluationArgs {
     p.Integer("--max-pairs", "N", "pair budget per primitive; contacts are thinned to fit (default 1e6)", &max_pairs);
     p.Integer("--threads", "N", "worker threads, 0 = all cores (default 0)", &threads);
     p.Flag("--no-bimanual", "skip the bimanual layers P1, A3-A6", &no_bimanual);
+    p.Option("--composition", "distinct|literal",
+             "repeated operands of a rule: once (distinct, default) or as Table A.2 writes them (literal)",
+             &composition);
+    p.Flag("--two-sided", "sample the face poses of every plane from both sides", &two_sided);
   }
 
   Result<EvaluationSetup> Resolve() const {
@@ -60,6 +66,10 @@ struct CommonEvaluationArgs {
     s.options.threads = int(threads);
     s.options.best = int(best);
     s.options.bimanual = !no_bimanual;
+    s.options.sampling.two_sided = two_sided;
+    auto c = hierarchy::CompositionFromString(composition);
+    if (!c) return Fail("--composition: ", c.message());
+    s.options.composition = *c;
     if (max_pairs < 1) return Fail("--max-pairs: expected a positive count");
     s.options.max_pairs = std::size_t(max_pairs);
     if (!only.empty()) {

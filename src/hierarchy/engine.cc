@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "afford/geometry/properties.h"
+#include "hierarchy/composition.h"
 #include "hierarchy/value.h"
 
 namespace afford::hierarchy {
@@ -44,13 +45,16 @@ struct Operand {
 };
 
 struct Op {
-  enum Kind { kLeaf, kAnd, kOr, kNot, kCopy, kGather, kEvidence } kind = kLeaf;
+  // kSkip: skip the next `input` ops unless `node` (of level `pose_slot`,
+  // as an int Level) carries evidence; kResidualAnd/Or: out ∧= a ⊘ b (the
+  // evidence factor of an expanded node: a = its fused belief, b = its rule).
+  enum Kind { kLeaf, kAnd, kOr, kNot, kCopy, kGather, kEvidence, kSkip, kResidualAnd, kResidualOr } kind = kLeaf;
   int out = -1;
   Operand a, b;
-  int input = 0;          // kLeaf: input array
+  int input = 0;          // kLeaf: input array; kSkip: ops to skip
   belief::Decision dec;   // kLeaf
-  int node = -1;          // kGather: source pose node; kEvidence: node
-  int pose_slot = 0;      // kGather: 1 = x1, 2 = x2
+  int node = -1;          // kGather: source pose node; kEvidence, kSkip: node
+  int pose_slot = 0;      // kGather: 1 = x1, 2 = x2; kSkip: Level of node
 };
 
 struct StageProgram {
@@ -88,6 +92,8 @@ struct Compiler {
   Evaluator::Program& prog;
   StageProgram& stage;
   std::map<std::string, int> memo;  // leaf / gather key → slot
+  Composition composition = Composition::kDistinct;
+  Level level = Level::kPose;       // the stage's level
 
   belief::Decision MakeDecision(const Expr& e) const {
     belief::Decision d;
@@ -135,8 +141,81 @@ struct Compiler {
     return {true, int(prog.consts.size()) - 1};
   }
 
-  // Compiles e; if `out` ≥ 0 the result must land in slot `out`.
-  Operand Compile(const Expr& e, int out) {
+  // Gathers pose-level node `node` at pose slot 1 or 2 (memoised).
+  Operand Gather(int node, int pose_slot) {
+    const std::string key = "G" + std::to_string(node) + ":" + std::to_string(pose_slot);
+    auto it = memo.find(key);
+    if (it != memo.end()) return {false, it->second};
+    Op op;
+    op.kind = Op::kGather;
+    op.out = NewSlot();
+    op.node = node;
+    op.pose_slot = pose_slot;
+    stage.ops.push_back(op);
+    memo[key] = op.out;
+    return {false, op.out};
+  }
+
+  // out = op over `ops` (fields first, constants after: AND/OR commute).
+  int Chain(Op::Kind kind, std::vector<Operand> ops, int out) {
+    std::stable_partition(ops.begin(), ops.end(), [](const Operand& o) { return !o.is_const; });
+    if (out < 0) out = NewSlot();
+    Op op;
+    if (ops.size() == 1) {
+      op.kind = Op::kCopy;
+      op.out = out;
+      op.a = ops[0];
+      stage.ops.push_back(op);
+      return out;
+    }
+    op.kind = kind;
+    op.out = out;
+    op.a = ops[0];
+    op.b = ops[1];
+    stage.ops.push_back(op);
+    for (std::size_t k = 2; k < ops.size(); ++k) {
+      op.a = {false, out};
+      op.b = ops[k];
+      stage.ops.push_back(op);
+    }
+    return out;
+  }
+
+  // Distinct composition of a conjunction/disjunction whose expanded operands
+  // repeat (engine.h "Composition"): each term once, then the evidence factor
+  // of every expanded node that carries evidence (skipped where none does).
+  int CompileDistinct(const Expr& e, const internal::Flat& f, int out) {
+    std::vector<Operand> ops;
+    for (const auto& t : f.terms) ops.push_back(Compile(*t.expr, -1, t.slot));
+    const bool is_and = e.kind == Expr::Kind::kAnd;
+    out = Chain(is_and ? Op::kAnd : Op::kOr, std::move(ops), out);
+    for (const auto& a : f.absorbed) {
+      const Node& m = h.nodes()[a.node];
+      const std::size_t skip_at = stage.ops.size();
+      Op skip;
+      skip.kind = Op::kSkip;
+      skip.node = a.node;
+      skip.pose_slot = int(m.level);
+      stage.ops.push_back(skip);
+      const auto saved = memo;  // nothing inside a skippable block may be reused outside it
+      const Operand fused = m.level == Level::kPose && level == Level::kPair ? Gather(a.node, a.slot)
+                                                                              : Operand{false, stage.node_slot[a.node]};
+      const Operand rule = Compile(m.expr, -1, a.slot);
+      memo = saved;
+      Op r;
+      r.kind = is_and ? Op::kResidualAnd : Op::kResidualOr;
+      r.out = out;
+      r.a = fused;
+      r.b = rule;
+      stage.ops.push_back(r);
+      stage.ops[skip_at].input = int(stage.ops.size() - skip_at - 1);
+    }
+    return out;
+  }
+
+  // Compiles e; if `out` ≥ 0 the result must land in slot `out`. `slot` is the
+  // pose (1 = x1, 2 = x2) that pose-level references without one refer to.
+  Operand Compile(const Expr& e, int out, int slot = 0) {
     if (e.level == Level::kPrimitive) {
       Operand c = Const(e);
       if (out < 0) return c;
@@ -170,22 +249,10 @@ struct Compiler {
       }
       case Expr::Kind::kNodeRef: {
         Operand src;
-        if (e.pose_slot) {
-          // Pair stage: gather a pose-level node's field at x1 or x2.
-          const std::string key = "G" + std::to_string(e.node) + ":" + std::to_string(e.pose_slot);
-          auto it = memo.find(key);
-          if (it != memo.end()) {
-            src = {false, it->second};
-          } else {
-            Op op;
-            op.kind = Op::kGather;
-            op.out = NewSlot();
-            op.node = e.node;
-            op.pose_slot = e.pose_slot;
-            stage.ops.push_back(op);
-            memo[key] = op.out;
-            src = {false, op.out};
-          }
+        const int ps = e.pose_slot ? e.pose_slot
+                       : (level == Level::kPair && h.nodes()[e.node].level == Level::kPose ? slot : 0);
+        if (ps) {
+          src = Gather(e.node, ps);  // pair stage: a pose-level node's field at x1 or x2
         } else {
           src = {false, stage.node_slot[e.node]};
         }
@@ -198,7 +265,7 @@ struct Compiler {
         return {false, out};
       }
       case Expr::Kind::kNot: {
-        Operand a = Compile(e.children[0], -1);
+        Operand a = Compile(e.children[0], -1, slot);
         if (out < 0) out = NewSlot();
         Op op;
         op.kind = Op::kNot;
@@ -209,23 +276,13 @@ struct Compiler {
       }
       case Expr::Kind::kAnd:
       case Expr::Kind::kOr: {
-        std::vector<Operand> ops;
-        for (const auto& c : e.children) ops.push_back(Compile(c, -1));
-        // Field operands first, constants after (AND/OR commute).
-        std::stable_partition(ops.begin(), ops.end(), [](const Operand& o) { return !o.is_const; });
-        if (out < 0) out = NewSlot();
-        Op op;
-        op.kind = e.kind == Expr::Kind::kAnd ? Op::kAnd : Op::kOr;
-        op.out = out;
-        op.a = ops[0];
-        op.b = ops[1];
-        stage.ops.push_back(op);
-        for (std::size_t k = 2; k < ops.size(); ++k) {
-          op.a = {false, out};
-          op.b = ops[k];
-          stage.ops.push_back(op);
+        if (composition == Composition::kDistinct) {
+          const internal::Flat f = internal::Flatten(h, e, slot, level);
+          if (f.repeats()) return {false, CompileDistinct(e, f, out)};
         }
-        return {false, out};
+        std::vector<Operand> ops;
+        for (const auto& c : e.children) ops.push_back(Compile(c, -1, slot));
+        return {false, Chain(e.kind == Expr::Kind::kAnd ? Op::kAnd : Op::kOr, std::move(ops), out)};
       }
     }
     return {};
@@ -253,10 +310,7 @@ double PrimitiveProperty(const geometry::Primitive& p, Property prop) {
     case Property::kDepth: return p.box.extents[2];
     case Property::kUp: return p.up_angle;
     case Property::kCircular: return p.circularity;
-    case Property::kArea:
-      if (p.plane()) return p.frame.area;
-      if (const auto* c = p.cylinder()) return 2 * std::numbers::pi * c->radius * c->length;
-      return 4 * std::numbers::pi * p.sphere()->radius * p.sphere()->radius;
+    case Property::kArea: return geometry::Area(p);
     case Property::kThickness:
       if (const auto* pl = p.plane()) return pl->thickness;
       if (const auto* c = p.cylinder()) return 2 * c->radius;
@@ -275,6 +329,7 @@ Mass EvalScalar(const Expr& e, const geometry::Primitive& p, const std::vector<M
     case Expr::Kind::kLeaf: {
       const belief::Decision& dec = prog.prim_leaf.at(&e);
       const float x = float(PrimitiveProperty(p, e.property));
+      if (std::isnan(x)) return belief::Vacuous<float>();  // property undefined (a sphere's up)
       const int axis = e.property == Property::kWidth ? 0 : e.property == Property::kHeight ? 1
                        : e.property == Property::kDepth ? 2 : -1;
       if (axis >= 0 && p.open_extent[axis]) return belief::DecideLowerBound(dec, x);
@@ -371,9 +426,41 @@ using EvidenceFn = std::function<void(int node, float* b, float* d, std::size_t 
 
 // Runs a stage program over n samples whose inputs are in ws.In(); constants
 // from `consts`; gathers from `fields` at ws.i / ws.j (pair stage).
+// Whether `node` (of level `level`) carries evidence for this primitive.
+bool HasEvidence(const NodeEvidence* ev, int node, Level level) {
+  if (!ev) return false;
+  const std::size_t k = std::size_t(node);
+  if (level == Level::kPose) return k < ev->pose.size() && ev->pose[k].size() > 0;
+  if (level == Level::kPair) return k < ev->pair.size() && !ev->pair[k].empty();
+  return k < ev->primitive.size();
+}
+
+// out ∧= fused ⊘ rule (AND: the product form is (b, 1 − d); OR: (1 − b, d),
+// handled by the caller through Not): where the node's fused belief equals its
+// rule (no evidence there) nothing changes; a zero denominator leaves that
+// component alone.
+void ResidualAnd(const float* fb, const float* fd, const float* rb, const float* rd, float* ob, float* od,
+                 std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) {
+    if (fb[k] == rb[k] && fd[k] == rd[k]) continue;
+    float b = ob[k], p = 1.0f - od[k];
+    if (rb[k] > 0.0f) b *= fb[k] / rb[k];
+    if (rd[k] < 1.0f) p *= (1.0f - fd[k]) / (1.0f - rd[k]);
+    p = std::clamp(p, 0.0f, 1.0f);
+    ob[k] = std::clamp(b, 0.0f, p);
+    od[k] = 1.0f - p;
+  }
+}
+
 void RunOps(const StageProgram& sp, std::size_t n, Workspace& ws, const std::vector<Mass>& consts,
-            const std::vector<belief::Field>* fields, const EvidenceFn& evidence) {
-  for (const Op& op : sp.ops) {
+            const std::vector<belief::Field>* fields, const EvidenceFn& evidence,
+            const NodeEvidence* node_evidence) {
+  for (std::size_t at = 0; at < sp.ops.size(); ++at) {
+    const Op& op = sp.ops[at];
+    if (op.kind == Op::kSkip) {
+      if (!HasEvidence(node_evidence, op.node, Level(op.pose_slot))) at += std::size_t(op.input);
+      continue;
+    }
     float* ob = ws.B(op.out);
     float* od = ws.D(op.out);
     switch (op.kind) {
@@ -417,6 +504,13 @@ void RunOps(const StageProgram& sp, std::size_t n, Workspace& ws, const std::vec
       case Op::kEvidence:
         if (evidence) evidence(op.node, ob, od, n);
         break;
+      case Op::kResidualAnd:
+        ResidualAnd(ws.B(op.a.index), ws.D(op.a.index), ws.B(op.b.index), ws.D(op.b.index), ob, od, n);
+        break;
+      case Op::kResidualOr:  // OR is AND under NOT (De Morgan): swap b and d throughout
+        ResidualAnd(ws.D(op.a.index), ws.B(op.a.index), ws.D(op.b.index), ws.B(op.b.index), od, ob, n);
+        break;
+      case Op::kSkip: break;
     }
   }
 }
@@ -523,8 +617,8 @@ Result<Evaluator> Evaluator::Create(const Hierarchy& h, const Embodiment& robot,
   };
   for (std::size_t k = 0; k < N; ++k) leaves(nodes[k].expr);
 
-  Compiler pose{h, robot, prog, prog.pose, {}};
-  Compiler pair{h, robot, prog, prog.pair, {}};
+  Compiler pose{h, robot, prog, prog.pose, {}, options.composition, Level::kPose};
+  Compiler pair{h, robot, prog, prog.pair, {}, options.composition, Level::kPair};
   for (std::size_t k = 0; k < N; ++k) {
     if (!ev.active_[k]) continue;
     switch (nodes[k].level) {
@@ -662,7 +756,7 @@ void Evaluator::UpdatePoses(const geometry::Primitive& p, const sampling::Sampli
         belief::DempsterInPlace({b, d, m}, {eb.data(), ed.data(), m});
       };
     }
-    RunOps(prog.pose, n, ws, consts, nullptr, ev);
+    RunOps(prog.pose, n, ws, consts, nullptr, ev, evidence);
     for (int k : prog.pose.nodes) {
       const int slot = prog.pose.node_slot[k];
       belief::Field& f = out->fields[k];
@@ -874,7 +968,7 @@ struct PairStage {
               }
             };
           }
-          RunOps(prog.pair, n, ws, consts, &compact, ev);
+          RunOps(prog.pair, n, ws, consts, &compact, ev, evidence);
           for (std::size_t q = 0; q < PN; ++q) {
             const int slot = prog.pair.node_slot[pair_nodes[q]];
             BlockStats(ws.B(slot), ws.D(slot), n, 0, ws.i.data(), ws.j.data(), ws.e.data(), &cacc[q], &tops[q]);
@@ -978,7 +1072,7 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
                                                 evidence->pose[node].d.data() + first, m});
           };
         }
-        RunOps(prog.pose, n, ws, consts, nullptr, ev);
+        RunOps(prog.pose, n, ws, consts, nullptr, ev, evidence);
       }
       for (std::size_t q = 0; q < P; ++q) {
         const int k = pose_nodes[q];

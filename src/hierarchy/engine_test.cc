@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
+#include <set>
+#include <string>
 
 #include "afford/geometry/properties.h"
 #include "belief/belief_test_utils.h"
@@ -207,6 +210,167 @@ TEST_F(Fixture, OpenExtentsDecideSizeAsALowerBound) {
   EXPECT_NEAR(fixed.b, 1 - (1 - 0.81) * (1 - 0.54), 1e-3);
   EXPECT_GT(open.stats[Node("Support")].max_e, 0.5f);
   EXPECT_LT(belief::Expected(open.primitive_values[Node("Movable")]), 0.5f);
+}
+
+// ---- Composition (engine.h "Composition", DECISIONS 16) -------------------
+
+// AND by hand in the product form of SPEC §4: b = Π b_k, 1 − d = Π (1 − d_k).
+belief::Mass AndAll(std::initializer_list<belief::Mass> ms) {
+  double b = 1, p = 1;
+  for (const auto& m : ms) {
+    b *= m.b;
+    p *= 1.0 - m.d;
+  }
+  return {float(b), float(1 - p)};
+}
+
+// The two leaves of Feasible for a pair of poses (η·Γ, η·(1 − Γ)).
+std::pair<belief::Mass, belief::Mass> FeasibleLeaves(const Hierarchy& h, const Embodiment& r,
+                                                     const sampling::Sampling& s, std::uint32_t i,
+                                                     std::uint32_t j) {
+  const double lt = h.parameter("lambda_t", 1000), eta = h.parameter("eta_property", 0.9);
+  const double d = (s.Position(i) - s.Position(j)).norm();
+  const double g1 = 1 / (1 + std::exp(-lt * (d - r.beta_L))), g2 = 1 / (1 + std::exp(lt * (d - r.beta_sh)));
+  return {{float(eta * g1), float(eta * (1 - g1))}, {float(eta * g2), float(eta * (1 - g2))}};
+}
+
+struct CompositionFixture : Fixture {
+  geometry::Primitive rail = Rail(1);
+  sampling::Sampling s = *sampling::Sample(rail, {});
+  PrimitiveEvaluation Run(Composition c, const NodeEvidence* e, int threads = 1) const {
+    EvaluationOptions o;
+    o.composition = c;
+    o.threads = threads;
+    return Evaluator::Create(h, robot, o)->Evaluate(rail, s, e);
+  }
+  // A validated prismatic grasp everywhere on the handrail (η_validation = 0.7).
+  NodeEvidence Validated(const char* node) const {
+    NodeEvidence e;
+    e.pose.resize(h.nodes().size());
+    e.pose[Node(node)] = belief::Field(s.size(), {0.7f, 0.f});
+    return e;
+  }
+};
+
+// Bi-Hold = Bi-G-Prismatic ∧ Hold(x1) ∧ Hold(x2). Distinct: G-Prismatic(x1) ∧
+// G-Prismatic(x2) ∧ (d > β_L) ∧ (d < β_sh) ∧ Fixed, each once; literal: as
+// written, so G-Prismatic and Fixed enter squared.
+TEST_F(CompositionFixture, ValidatedPrismaticGraspRaisesBiHoldAsOneCompositionSays) {
+  const NodeEvidence ev = Validated("G-Prismatic");
+  const int bh = Node("Bi-Hold"), gp = Node("G-Prismatic");
+  const belief::Mass fixed = Run(Composition::kDistinct, nullptr).primitive_values[Node("Fixed")];
+  for (Composition c : {Composition::kDistinct, Composition::kLiteral}) {
+    const auto before = Run(c, nullptr), after = Run(c, &ev);
+    ASSERT_EQ(after.best_pairs[bh].size(), 5u);
+    for (const auto& bp : after.best_pairs[bh]) {
+      const auto [f1, f2] = FeasibleLeaves(h, robot, s, bp.i, bp.j);
+      for (const auto* r : {&before, &after}) {
+        const belief::Mass g1 = r->fields[gp].at(bp.i), g2 = r->fields[gp].at(bp.j);
+        const belief::Mass want = c == Composition::kDistinct
+                                      ? AndAll({g1, g2, f1, f2, fixed})
+                                      : AndAll({g1, g2, f1, f2, g1, fixed, g2, fixed});
+        if (r == &after) {
+          EXPECT_NEAR(bp.b, want.b, 2e-6) << ToString(c);
+          EXPECT_NEAR(bp.d, want.d, 2e-6) << ToString(c);
+        }
+      }
+      // The validation raised G-Prismatic at both poses: b grew by the factor
+      // g_after/g_before once per pose (distinct) or twice (literal).
+      const float r1 = after.fields[gp].b[bp.i] / before.fields[gp].b[bp.i];
+      const float r2 = after.fields[gp].b[bp.j] / before.fields[gp].b[bp.j];
+      EXPECT_GT(r1, 1.05f);
+      const belief::Mass g1b = before.fields[gp].at(bp.i), g2b = before.fields[gp].at(bp.j);
+      const float b_before = c == Composition::kDistinct ? AndAll({g1b, g2b, f1, f2, fixed}).b
+                                                         : AndAll({g1b, g2b, f1, f2, g1b, fixed, g2b, fixed}).b;
+      const float power = c == Composition::kDistinct ? 1.f : 2.f;
+      EXPECT_NEAR(bp.b / b_before, std::pow(r1 * r2, power), 1e-4f * std::pow(r1 * r2, power)) << ToString(c);
+    }
+  }
+}
+
+// Default and literal agree where no operand repeats (every pose-level node,
+// Bi-Turn, Bi-Support, ...) and differ exactly in Bi-Hold, Bi-Lift, Bi-Push,
+// Bi-Pull, where the distinct composition is higher (an AND never raises b).
+TEST_F(CompositionFixture, DefaultAndLiteralDifferOnlyWhereOperandsRepeat) {
+  const auto d = Run(Composition::kDistinct, nullptr), l = Run(Composition::kLiteral, nullptr);
+  const std::set<std::string> repeated = {"Bi-Hold", "Bi-Lift", "Bi-Push", "Bi-Pull"};
+  for (std::size_t k = 0; k < h.nodes().size(); ++k) {
+    const std::string& n = h.nodes()[k].name;
+    if (repeated.count(n)) {
+      EXPECT_GT(d.stats[k].sum_e, l.stats[k].sum_e) << n;
+      EXPECT_GE(d.stats[k].max_e, l.stats[k].max_e) << n;
+    } else {
+      EXPECT_EQ(d.fields[k].b, l.fields[k].b) << n;
+      EXPECT_EQ(d.stats[k].sum_e, l.stats[k].sum_e) << n;
+    }
+  }
+  EXPECT_GT(d.stats[Node("Bi-Hold")].max_e, 0.7f);   // ceiling 0.739 for a rail (Fixed = 0.9)
+  EXPECT_LT(l.stats[Node("Bi-Hold")].max_e, 0.65f);  // ceiling 0.641
+}
+
+// Evidence on an expanded node (Hold inside Bi-Hold) enters once, through its
+// factor Θ_Hold ⊘ rule_Hold: Bi-Hold = Feasible ∧ Θ_Hold(x1) ∧ Θ_Hold(x2) ⊘ Fixed,
+// i.e. b = b_F·b_H1·b_H2 / b_Fixed. A vacuous evidence field changes nothing.
+TEST_F(CompositionFixture, EvidenceOnAnExpandedNodeEntersOnce) {
+  const int bh = Node("Bi-Hold"), hold = Node("Hold");
+  const belief::Mass fixed = Run(Composition::kDistinct, nullptr).primitive_values[Node("Fixed")];
+  NodeEvidence ev = Validated("Hold");
+  const auto after = Run(Composition::kDistinct, &ev);
+  ASSERT_FALSE(after.best_pairs[bh].empty());
+  for (const auto& bp : after.best_pairs[bh]) {
+    const auto [f1, f2] = FeasibleLeaves(h, robot, s, bp.i, bp.j);
+    const belief::Mass h1 = after.fields[hold].at(bp.i), h2 = after.fields[hold].at(bp.j);
+    const belief::Mass num = AndAll({f1, f2, h1, h2});
+    EXPECT_NEAR(bp.b, num.b / fixed.b, 2e-6);
+    EXPECT_NEAR(1 - bp.d, (1 - num.d) / (1 - fixed.d), 2e-6);
+    EXPECT_BELIEF_VALID((belief::Mass{bp.b, bp.d}));
+  }
+  ev.pose[hold] = belief::Field(s.size(), {0.f, 0.f});
+  const auto vac = Run(Composition::kDistinct, &ev), none = Run(Composition::kDistinct, nullptr);
+  EXPECT_EQ(vac.stats[bh].sum_e, none.stats[bh].sum_e);
+  EXPECT_EQ(vac.best_pairs[bh][0].b, none.best_pairs[bh][0].b);
+}
+
+TEST_F(CompositionFixture, BothCompositionsAreIndependentOfTheThreadCount) {
+  const NodeEvidence ev = Validated("Hold");
+  for (Composition c : {Composition::kDistinct, Composition::kLiteral}) {
+    const auto r1 = Run(c, &ev, 1), r2 = Run(c, &ev, 2);
+    for (std::size_t k = 0; k < h.nodes().size(); ++k) {
+      EXPECT_EQ(r1.stats[k].sum_e, r2.stats[k].sum_e) << h.nodes()[k].name;
+      ASSERT_EQ(r1.best_pairs[k].size(), r2.best_pairs[k].size());
+      for (std::size_t q = 0; q < r1.best_pairs[k].size(); ++q) EXPECT_EQ(r1.best_pairs[k][q].b, r2.best_pairs[k][q].b);
+    }
+  }
+}
+
+// Ceilings (every leaf certain true, b = η = 0.9): Bi-Hold distinct
+// 0.9⁶·Fixed, literal 0.9¹⁰·Fixed², Fixed = 1 − 0.1³.
+TEST_F(CompositionFixture, SymbolicCeilingsMatchTheCountOfDistinctLeaves) {
+  auto leaf = [](const Expr& e) { return belief::Mass{e.eta, 0.f}; };
+  const auto d = EvaluateSymbolic(h, Composition::kDistinct, leaf);
+  const auto l = EvaluateSymbolic(h, Composition::kLiteral, leaf);
+  const double fixed = 1 - 0.1 * 0.1 * 0.1;
+  EXPECT_NEAR(d[Node("Bi-Hold")].b, std::pow(0.9, 6) * fixed, 1e-5);
+  EXPECT_NEAR(l[Node("Bi-Hold")].b, std::pow(0.9, 10) * fixed * fixed, 1e-5);
+  EXPECT_NEAR(d[Node("Hold")].b, l[Node("Hold")].b, 0);
+  EXPECT_NEAR(d[Node("Bi-Turn")].b, l[Node("Bi-Turn")].b, 1e-7);
+}
+
+// A sphere has no orientation (DECISIONS 17): a large sphere gets no Support
+// and no Lean from orientation, though it is Fixed and graspable as a platform.
+TEST_F(Fixture, ALargeSphereIsNeitherHorizontalNorVertical) {
+  const auto ball = *geometry::MakePrimitive(1, geometry::Sphere{{0, 0, 2}, 1.5});
+  auto s = *sampling::Sample(ball, {});
+  const auto r = Evaluator::Create(h, robot, {})->Evaluate(ball, s);
+  for (const char* n : {"Horizontal", "Vertical"}) {
+    EXPECT_EQ(r.primitive_values[Node(n)].b, 0.f) << n;
+    EXPECT_EQ(r.primitive_values[Node(n)].d, 0.f) << n;
+  }
+  EXPECT_GT(belief::Expected(r.primitive_values[Node("Fixed")]), 0.9f);
+  EXPECT_GT(r.stats[Node("G-Platform")].max_e, 0.7f);
+  EXPECT_LE(r.stats[Node("Support")].max_e, 0.5f);
+  EXPECT_EQ(r.stats[Node("Support")].above_half, 0u);
+  EXPECT_EQ(r.stats[Node("Lean")].above_half, 0u);
 }
 
 TEST_F(Fixture, RejectsBadOptions) {

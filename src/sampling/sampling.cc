@@ -77,7 +77,7 @@ void SamplePlane(const geometry::Primitive& p, const Options& o, Sampling* s) {
     const int nv = std::max(1, int(std::ceil((v1 - v0) / o.step - 1e-9)));
     const double su = u0 + 0.5 * ((u1 - u0) - (nu - 1) * o.step);
     const double sv = v0 + 0.5 * ((v1 - v0) - (nv - 1) * o.step);
-    for (int side = 0; side < (pl.two_sided ? 2 : 1); ++side) {
+    for (int side = 0; side < (pl.two_sided || o.two_sided ? 2 : 1); ++side) {
       const Vec3 z = side == 0 ? Vec3(-pl.normal) : pl.normal;
       const double lift = side == 0 ? h : -h;
       for (int j = 0; j < nv; ++j) {
@@ -156,7 +156,7 @@ double EstimatePoses(const geometry::Primitive& p, const Options& o) {
   const double s2 = o.step * o.step;
   double contacts = 0;
   if (const auto* pl = p.plane()) {
-    contacts = (o.faces ? (pl->two_sided ? 2 : 1) * (p.box.extents[0] / o.step + 2) *
+    contacts = (o.faces ? (pl->two_sided || o.two_sided ? 2 : 1) * (p.box.extents[0] / o.step + 2) *
                               (p.box.extents[1] / o.step + 2)
                         : 0) +
                (o.edges ? p.frame.perimeter / o.step + 1 : 0);

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "afford/geometry/properties.h"
+#include "afford/sampling/table42.h"
 
 namespace afford::sampling {
 namespace {
@@ -57,10 +58,37 @@ TEST(Sampling, SizesOfAUnitSquare) {
   EXPECT_EQ(s->size(), (40u * 40u + 160u) * 16u);
   auto s2 = Sample(RectPlane(0.5, 0.5, 0.02, true), {});
   EXPECT_EQ(s2->size(), (2 * 40u * 40u + 160u) * 16u);  // both faces
+  // Options::two_sided: every plane from both sides, the same poses as the flag.
+  Options both;
+  both.two_sided = true;
+  auto s3 = Sample(p, both);
+  EXPECT_EQ(s3->size(), s2->size());
+  EXPECT_EQ(s3->qw, s2->qw);
+  std::size_t back = 0;
+  for (auto k : s3->kind) back += k == ContactKind::kBackFace;
+  EXPECT_EQ(back, 40u * 40u);
   Options coarse;
   coarse.step = 0.1;
   coarse.rotations = 8;
   EXPECT_EQ(Sample(p, coarse)->size(), (10u * 10u + 40u) * 8u);
+}
+
+// The stand-ins of thesis Table 4.2 have the table's primitive areas, and a
+// scene's count is 25,600 face poses per m² and side plus the edges.
+TEST(Table42, StandInsHaveTheThesisAreasAndTheDensityOfTheSampling) {
+  const auto scenes = Table42Scenes();
+  ASSERT_EQ(scenes.size(), 9u);
+  auto rows = MeasureTable42();
+  ASSERT_TRUE(rows.ok()) << rows.message();
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const auto& r = (*rows)[i];
+    EXPECT_NEAR(r.area, scenes[i].thesis_area, 1e-9 * scenes[i].thesis_area) << r.name;
+    // Two-sided adds one grid of face contacts per plane: about 25,600 per m² of plane.
+    double plane_area = 0;
+    for (const auto& p : scenes[i].primitives) plane_area += p.plane() ? geometry::Area(p) : 0;
+    EXPECT_NEAR(double(r.two_sided - r.one_sided), 25600 * plane_area, 0.08 * 25600 * plane_area) << r.name;
+    EXPECT_GT(r.one_sided, std::size_t(25600 * 0.9 * r.area)) << r.name;
+  }
 }
 
 TEST(Sampling, GraspDirectionPointsIntoThePrimitive) {

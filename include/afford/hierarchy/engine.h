@@ -24,9 +24,29 @@
 // results, then combined by Dempster's rule with the evidence given for that
 // node (SPEC §7 "evidence semantics"). Validation of a lower node therefore
 // propagates upward, and no evidence is counted twice.
+//
+// Composition (DECISIONS 16, docs/HIERARCHY.md "Composition"). Subjective-logic
+// AND/OR assume independent operands and are not idempotent (A ∧ A ≠ A), and
+// Table A.2's bimanual rules repeat operands once expanded: Bi-Hold =
+// Bi-G-Prismatic ∧ Hold(x1) ∧ Hold(x2) holds G-Prismatic(x1), G-Prismatic(x2)
+// and Fixed twice each. kDistinct (default) composes a conjunction
+// (disjunction) over its distinct operands after expanding the nodes it uses
+// whose rule is a conjunction (disjunction): Bi-Hold = G-Prismatic(x1) ∧
+// G-Prismatic(x2) ∧ (d > β_L) ∧ (d < β_sh) ∧ Fixed. A node whose operands do not
+// repeat is composed exactly as written. Evidence stays SPEC §7's: where an
+// expanded node M carries its own evidence, its fused belief Θ_M = rule_M ⊕ E_M
+// differs from its composition rule_M, and the parent also multiplies in M's
+// evidence factor Θ_M ⊘ rule_M — the quotient in the product form of the
+// operator (AND multiplies (b, 1 − d); OR multiplies (1 − b, d)) — so that
+// rule_M ∧ (Θ_M ⊘ rule_M) = Θ_M: every operand and every observation enters
+// once. Where rule_M's b (AND) is exactly 0 the quotient is undefined and the
+// factor leaves b alone (the parent holds that zero operand too).
+// kLiteral evaluates Table A.2 as written (each node reference is its fused
+// belief).
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -43,6 +63,10 @@ namespace afford::hierarchy {
 
 inline constexpr std::size_t kBlock = 2048;  // poses per evaluation block
 
+enum class Composition { kDistinct, kLiteral };
+std::string_view ToString(Composition c);                    // "distinct", "literal"
+Result<Composition> CompositionFromString(std::string_view s);
+
 struct EvaluationOptions {
   sampling::Options sampling;        // used by EvaluateScene
   bool bimanual = true;              // evaluate pair-level nodes
@@ -55,6 +79,7 @@ struct EvaluationOptions {
   std::vector<std::string> only;     // evaluate just these nodes and what they use
   bool keep_fields = true;           // keep (N) fields of pose-level nodes
   double up[3] = {0, 0, 1};          // world up vector for pose_z and pair_up
+  Composition composition = Composition::kDistinct;  // repeated operands (see above)
   Status Validate() const;
 };
 
@@ -156,6 +181,19 @@ class Evaluator {
   void RunStages(const geometry::Primitive& p, const sampling::Sampling& s,
                  const NodeEvidence* evidence, PrimitiveEvaluation* out, bool compute) const;
 };
+
+// Every node of `h` without geometry: each threshold leaf's mass is leaf(expr)
+// (the same for x1 and x2), composed with the engine's rules for `composition`.
+// E.g. the ceiling of every node: leaf = (η, 0), every decision certain true.
+std::vector<belief::Mass> EvaluateSymbolic(const Hierarchy& h, Composition composition,
+                                           const std::function<belief::Mass(const Expr& leaf)>& leaf);
+
+// The best belief each node can reach (its ceiling): every threshold leaf
+// decided true with certainty, (b, d) = (η, 0), except the size leaves on
+// width/height/depth, which are decided for a fixed object (first extent
+// above every size threshold, the other two below) or a movable one (all
+// three below).
+std::vector<belief::Mass> Ceilings(const Hierarchy& h, Composition composition, bool fixed_object);
 
 // A whole scene: sampling and evaluation of every primitive.
 struct SceneEvaluation {

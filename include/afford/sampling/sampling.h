@@ -31,6 +31,10 @@ struct Options {
   int rotations = 16;   // poses per contact, rotated about z (2π/rotations apart)
   bool faces = true;    // planes: face poses
   bool edges = true;    // planes: edge poses
+  // Planes: face poses from both sides (z = −n and z = +n) for every plane,
+  // not only for planes marked Plane::two_sided. One-sided: 1,600 contacts ×
+  // 16 rotations = 25,600 poses per m² at the defaults; two-sided 51,200.
+  bool two_sided = false;
   Status Validate() const;
 };
 
