@@ -20,6 +20,14 @@ Result<Composition> CompositionFromString(std::string_view s) {
 namespace internal {
 namespace {
 
+// Concatenation by appending (GCC 12 warns falsely on "literal" + std::string).
+template <class... A>
+std::string Cat(const A&... parts) {
+  std::string s;
+  (s.append(parts), ...);
+  return s;
+}
+
 std::string ValueKey(const Value* v) {
   if (!v) return "-";
   switch (v->kind) {
@@ -29,7 +37,7 @@ std::string ValueKey(const Value* v) {
       return buf;
     }
     case Value::kParam: return v->param;
-    case Value::kBinary: return "(" + ValueKey(v->a.get()) + v->op + ValueKey(v->b.get()) + ")";
+    case Value::kBinary: return Cat("(", ValueKey(v->a.get()), std::string(1, v->op), ValueKey(v->b.get()), ")");
   }
   return "?";
 }
@@ -72,7 +80,7 @@ struct Flattener {
       const bool expand = m.level != Level::kPrimitive && m.expr.kind == op &&
                           !(stage == Level::kPair && m.level == Level::kPose && !Readable(e.node, s));
       if (expand) {
-        if (seen_nodes.emplace("N" + std::to_string(e.node) + "@" + std::to_string(s), 1).second)
+        if (seen_nodes.emplace(Cat("N", std::to_string(e.node), "@", std::to_string(s)), 1).second)
           out->absorbed.push_back({e.node, s});
         Walk(m.expr, s);
         return;
@@ -89,19 +97,19 @@ std::string TermKey(const Hierarchy& h, const Expr& e, int slot) {
     case Expr::Kind::kLeaf: {
       char buf[64];
       std::snprintf(buf, sizeof buf, "L%d:%d:%d:%.9g:", int(e.property), e.comparison, int(e.approx), e.eta);
-      return buf + ValueKey(e.v1.get()) + ":" + ValueKey(e.v2.get()) +
-             (e.level == Level::kPose ? "@" + std::to_string(slot) : "");
+      return Cat(buf, ValueKey(e.v1.get()), ":", ValueKey(e.v2.get()),
+                 e.level == Level::kPose ? Cat("@", std::to_string(slot)) : std::string());
     }
-    case Expr::Kind::kNodeRef: return "N" + std::to_string(e.node) + "@" + std::to_string(RefSlot(h, e, slot));
-    case Expr::Kind::kNot: return "!(" + TermKey(h, e.children[0], slot) + ")";
+    case Expr::Kind::kNodeRef: return Cat("N", std::to_string(e.node), "@", std::to_string(RefSlot(h, e, slot)));
+    case Expr::Kind::kNot: return Cat("!(", TermKey(h, e.children[0], slot), ")");
     case Expr::Kind::kAnd:
     case Expr::Kind::kOr: {
       std::vector<std::string> keys;
       for (const auto& c : e.children) keys.push_back(TermKey(h, c, slot));
       std::sort(keys.begin(), keys.end());
       std::string k = e.kind == Expr::Kind::kAnd ? "&(" : "|(";
-      for (const auto& s : keys) k += s + ",";
-      return k + ")";
+      for (const auto& s : keys) k.append(s).append(",");
+      return k.append(")");
     }
   }
   return "?";

@@ -143,7 +143,8 @@ struct Compiler {
 
   // Gathers pose-level node `node` at pose slot 1 or 2 (memoised).
   Operand Gather(int node, int pose_slot) {
-    const std::string key = "G" + std::to_string(node) + ":" + std::to_string(pose_slot);
+    std::string key = "G";
+    key.append(std::to_string(node)).append(":").append(std::to_string(pose_slot));
     auto it = memo.find(key);
     if (it != memo.end()) return {false, it->second};
     Op op;
