@@ -442,14 +442,15 @@ bool HasEvidence(const NodeEvidence* ev, int node, Level level) {
 // component alone.
 void ResidualAnd(const float* fb, const float* fd, const float* rb, const float* rd, float* ob, float* od,
                  std::size_t n) {
+  // In double: a rule's b can be a float denormal, whose quotient overflows float.
   for (std::size_t k = 0; k < n; ++k) {
     if (fb[k] == rb[k] && fd[k] == rd[k]) continue;
-    float b = ob[k], p = 1.0f - od[k];
-    if (rb[k] > 0.0f) b *= fb[k] / rb[k];
-    if (rd[k] < 1.0f) p *= (1.0f - fd[k]) / (1.0f - rd[k]);
-    p = std::clamp(p, 0.0f, 1.0f);
-    ob[k] = std::clamp(b, 0.0f, p);
-    od[k] = 1.0f - p;
+    double b = ob[k], p = 1.0 - double(od[k]);
+    if (rb[k] > 0.0f) b = b * double(fb[k]) / double(rb[k]);
+    if (rd[k] < 1.0f) p = p * (1.0 - double(fd[k])) / (1.0 - double(rd[k]));
+    p = std::clamp(p, 0.0, 1.0);
+    ob[k] = float(std::clamp(b, 0.0, p));
+    od[k] = float(1.0 - p);
   }
 }
 

@@ -356,6 +356,40 @@ TEST_F(CompositionFixture, SymbolicCeilingsMatchTheCountOfDistinctLeaves) {
   EXPECT_NEAR(d[Node("Bi-Turn")].b, l[Node("Bi-Turn")].b, 1e-7);
 }
 
+// A user rule that names an operand twice: distinct composes it once (A ∧ A
+// = A), literal squares it; a disjunction likewise (A ∨ A = A).
+TEST_F(Fixture, RepeatedOperandOfAUserRuleIsComposedOnce) {
+  auto uh = Hierarchy::Parse(R"j({"schema": "afford.hierarchy/1", "nodes": [
+      {"name": "P", "layer": "A0", "rule": "v_x^s > beta_B & v_y^s > beta_L"},
+      {"name": "Twice", "layer": "A1", "rule": "P & v_x^s > beta_B & P"},
+      {"name": "Either", "layer": "A1", "rule": "P | v_x^s < 0.01 | P"}]})j", "user.json");
+  ASSERT_TRUE(uh.ok()) << uh.message();
+  const auto top = Board(1, 1.2, 0.8, 0.03);
+  auto s = *sampling::Sample(top, {});
+  EvaluationOptions o;
+  o.bimanual = false;
+  const auto d = Evaluator::Create(*uh, robot, o)->Evaluate(top, s);
+  o.composition = Composition::kLiteral;
+  const auto l = Evaluator::Create(*uh, robot, o)->Evaluate(top, s);
+  const int p = uh->Find("P"), twice = uh->Find("Twice"), either = uh->Find("Either");
+  for (std::size_t i = 0; i < s.size(); i += 31) {
+    const belief::Mass m = d.fields[p].at(i);
+    // Distinct: P already holds the leaf v_x^s > β_B, so Twice = P exactly.
+    EXPECT_EQ(d.fields[twice].b[i], m.b);
+    EXPECT_EQ(d.fields[twice].d[i], m.d);
+    // Literal: P ∧ (v_x^s > β_B) ∧ P, b = b_P²·b_leaf.
+    const belief::Mass leaf = belief::Decide({belief::Comparison::kGreater, float(robot.beta_B), 0, 1000, 0.9f},
+                                             d.extents.vxs[i]);
+    EXPECT_NEAR(l.fields[twice].b[i], m.b * m.b * leaf.b, 1e-6);
+    // Disjunctions: distinct P ∨ small, literal with d_P squared.
+    const belief::Mass small = belief::Decide({belief::Comparison::kLess, 0.01f, 0, 1000, 0.9f}, d.extents.vxs[i]);
+    const belief::Mass want = belief::Or(m, small);
+    EXPECT_NEAR(d.fields[either].b[i], want.b, 1e-6);
+    EXPECT_NEAR(d.fields[either].d[i], want.d, 1e-6);
+    EXPECT_NEAR(l.fields[either].d[i], want.d * m.d, 1e-6);
+  }
+}
+
 // A sphere has no orientation (DECISIONS 17): a large sphere gets no Support
 // and no Lean from orientation, though it is Fixed and graspable as a platform.
 TEST_F(Fixture, ALargeSphereIsNeitherHorizontalNorVertical) {
