@@ -259,6 +259,9 @@ TEST(Cli, BadInputGivesOneLineErrors) {
       R"({"type": "sphere", "center": [0, 0, 0], "radius": 0.1}]})")), "primitives[0].id");
   ExpectOneLineError(Afford("evaluate --primitives " + kDemo + " --step -1"), "sampling step");
   ExpectOneLineError(Afford("evaluate --primitives " + kDemo + " --only Fly"), "unknown affordance 'Fly'");
+  ExpectOneLineError(Afford("evaluate --primitives " + kDemo + " --composition both"),
+                     "--composition: unknown composition 'both'");
+  ExpectOneLineError(Afford("eval table42 --rotations 0"), "rotations");
   ExpectOneLineError(Afford("evaluate"), "missing --primitives");
   ExpectOneLineError(Afford("frobnicate"), "unknown command");
 }
@@ -313,7 +316,7 @@ TEST(Cli, MemoryAndValidateNextFlow) {
 
 TEST(Cli, HelpOnEveryCommand) {
   for (const char* c : {"evaluate", "detect", "eval segmentation", "eval synthetic", "memory", "validate-next",
-                        "bench perception", "bench hierarchy"}) {
+                        "bench perception", "bench hierarchy", "eval table42", "eval ceilings"}) {
     const CmdResult r = Afford(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c << ": " << r.err;
     EXPECT_NE(r.out.find("usage"), std::string::npos) << c;
