@@ -13,6 +13,7 @@ option(AFFORD_NATIVE "Optimise for the building machine's CPU (-march=native)" O
 option(AFFORD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(AFFORD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(AFFORD_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+option(AFFORD_BUILD_PYTHON "Build the Python module (python/; pybind11 and NumPy from Debian)" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -29,6 +30,13 @@ endif()
 # allocator and PCL's free aborts ("double free or corruption"). 16-byte
 # alignment is what glibc's (and ASan's) malloc guarantees on x86-64.
 add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+# The Python module is a shared object that links the static libraries, so
+# they are compiled position-independent; without semantic interposition the
+# compiler optimises them as it does for the executables (docs/PYTHON.md).
+if(AFFORD_BUILD_PYTHON AND NOT AFFORD_SANITIZE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 if(AFFORD_SANITIZE)
   add_compile_options(-fsanitize=${AFFORD_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${AFFORD_SANITIZE})
@@ -72,3 +80,6 @@ add_subdirectory(src/perception)
 add_subdirectory(src/sim)
 add_subdirectory(apps/afford)
 add_subdirectory(examples)
+if(AFFORD_BUILD_PYTHON AND NOT AFFORD_SANITIZE)
+  add_subdirectory(python)  # the afford Python module, over the public headers
+endif()

@@ -20,6 +20,16 @@ Vec3 AnyPerpendicular(const Vec3& a) {
 }
 }  // namespace
 
+std::string_view ToString(ContactKind k) {
+  switch (k) {
+    case ContactKind::kFace: return "face";
+    case ContactKind::kBackFace: return "back face";
+    case ContactKind::kEdge: return "edge";
+    case ContactKind::kSurface: return "surface";
+  }
+  return "?";
+}
+
 Status Options::Validate() const {
   if (!std::isfinite(step) || step < 0.001 || step > 10)
     return Fail("sampling step: expected a length in [0.001, 10] m, got ", step);

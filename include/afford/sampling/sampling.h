@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "afford/core/result.h"
@@ -35,6 +36,8 @@ struct Options {
 };
 
 enum class ContactKind : std::uint8_t { kFace = 0, kBackFace = 1, kEdge = 2, kSurface = 3 };
+// "face", "back face", "edge", "surface" (reports, Python).
+std::string_view ToString(ContactKind k);
 
 // Σ_p as structure of arrays. C contacts, N = C·R poses.
 struct Sampling {
