@@ -5,6 +5,13 @@ find_package(mujoco 2.2 REQUIRED)
 afford_add_library(sim
   SOURCES
     world.cc
-  DEPS afford::core Eigen3::Eigen mujoco::mujoco)
+    raycast.cc
+    camera.cc
+    capture.cc
+  DEPS afford::core afford::perception Eigen3::Eigen mujoco::mujoco nlohmann_json::nlohmann_json
+       OpenMP::OpenMP_CXX)
 
 afford_add_test(sim_world_test SOURCES world_test.cc DEPS afford::sim LABELS sim)
+afford_add_test(sim_camera_test SOURCES camera_test.cc DEPS afford::sim LABELS sim)
+afford_add_benchmark(sim_camera_benchmark SOURCES camera_benchmark.cc DEPS afford::sim)
+afford_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS afford::sim LABELS sim)

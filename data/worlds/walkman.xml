@@ -1,0 +1,68 @@
+<!-- afford bundled world: the WALK-MAN scene (thesis §7.3.3, Fig. 7.25). Robot at the origin
+     facing +x. T1: a horizontal pipe on two supports; T2: a wooden block; T3: a metal block;
+     T4: a wooden board standing in front of T5, a valve on the wall. -->
+<mujoco model="walkman">
+  <compiler angle="degree" autolimits="true"/>
+  <option timestep="0.002"/>
+  <default>
+    <geom friction="0.6 0.005 0.0001"/>
+    <default class="steel"><geom density="7800" rgba="0.6 0.62 0.65 1"/></default>
+    <default class="wood"><geom density="600" rgba="0.78 0.6 0.38 1"/></default>
+  </default>
+  <worldbody>
+    <light pos="0 0 3" dir="0.3 0 -1"/>
+    <geom name="floor" type="plane" size="0 0 0.1" rgba="0.55 0.55 0.52 1" friction="0.8 0.005 0.0001"/>
+    <site name="robot_base" pos="0 0 0"/>
+    <camera name="head_front" pos="0.05 0 1.6" xyaxes="0 -1 0 0.5736 0 0.8192"/>
+    <camera name="head_left" pos="0.05 0 1.6" xyaxes="0.5 -0.866 0 0.4967 0.2868 0.8192"/>
+    <camera name="head_right" pos="0.05 0 1.6" xyaxes="-0.5 -0.866 0 0.4967 -0.2868 0.8192"/>
+    <body name="wall" pos="2.4 0 1.25">
+      <geom name="wall_slab" type="box" size="0.1 2.5 1.25" rgba="0.82 0.8 0.75 1"/>
+    </body>
+    <!-- T1: steel pipe ø 6 cm, 1.2 m long, on two supports (fixed) -->
+    <body name="T1_pipe" pos="1.2 0.7 0.9">
+      <geom name="T1_tube" class="steel" type="cylinder" size="0.03 0.6" zaxis="0 1 0" density="1500" rgba="0.85 0.55 0.1 1"/>
+    </body>
+    <body name="T1_supports" pos="1.2 0.7 0">
+      <geom name="T1_support0" class="steel" type="box" size="0.03 0.03 0.435" pos="0 -0.5 0.435"/>
+      <geom name="T1_support1" class="steel" type="box" size="0.03 0.03 0.435" pos="0 0.5 0.435"/>
+    </body>
+    <!-- T2: wooden block 30 × 20 × 15 cm (5.4 kg) -->
+    <body name="T2_wood_block" pos="1.1 -0.1 0.075">
+      <freejoint/>
+      <geom name="T2_block" class="wood" type="box" size="0.15 0.1 0.075"/>
+    </body>
+    <!-- T3: steel block 20 × 20 × 15 cm (47 kg) -->
+    <body name="T3_metal_block" pos="1.2 -0.6 0.075">
+      <freejoint/>
+      <geom name="T3_block" class="steel" type="box" size="0.1 0.1 0.075"/>
+    </body>
+    <!-- T5: valve on the wall: ø 30 cm wheel on a revolute joint with friction -->
+    <body name="T5_valve_housing" pos="2.3 -0.1 1.0">
+      <geom name="T5_flange" class="steel" type="cylinder" size="0.07 0.02" zaxis="1 0 0" rgba="0.3 0.3 0.32 1"/>
+      <geom name="T5_stem" class="steel" type="cylinder" size="0.018 0.09" zaxis="1 0 0" pos="-0.09 0 0"/>
+    </body>
+    <body name="T5_valve_wheel" pos="2.13 -0.1 1.0">
+      <joint name="T5_turn" type="hinge" axis="1 0 0" damping="0.5" frictionloss="2" armature="0.02"/>
+      <geom name="T5_hub" class="steel" type="cylinder" size="0.03 0.02" zaxis="1 0 0" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim0" class="steel" type="capsule" size="0.012" fromto="0 0.15 0 0 0.1061 0.1061" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim1" class="steel" type="capsule" size="0.012" fromto="0 0.1061 0.1061 0 0 0.15" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim2" class="steel" type="capsule" size="0.012" fromto="0 0 0.15 0 -0.1061 0.1061" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim3" class="steel" type="capsule" size="0.012" fromto="0 -0.1061 0.1061 0 -0.15 0" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim4" class="steel" type="capsule" size="0.012" fromto="0 -0.15 0 0 -0.1061 -0.1061" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim5" class="steel" type="capsule" size="0.012" fromto="0 -0.1061 -0.1061 0 0 -0.15" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim6" class="steel" type="capsule" size="0.012" fromto="0 0 -0.15 0 0.1061 -0.1061" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_rim7" class="steel" type="capsule" size="0.012" fromto="0 0.1061 -0.1061 0 0.15 0" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_spoke0" class="steel" type="capsule" size="0.009" fromto="0 0 0.03 0 0 0.14" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_spoke1" class="steel" type="capsule" size="0.009" fromto="0 0 -0.03 0 0 -0.14" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_spoke2" class="steel" type="capsule" size="0.009" fromto="0 0.03 0 0 0.14 0" rgba="0.75 0.12 0.1 1"/>
+      <geom name="T5_spoke3" class="steel" type="capsule" size="0.009" fromto="0 -0.03 0 0 -0.14 0" rgba="0.75 0.12 0.1 1"/>
+    </body>
+    <!-- T4: wooden board 70 × 100 × 3 cm (12.6 kg) standing on the floor in front of the valve -->
+    <body name="T4_board" pos="1.85 -0.1 0.5">
+      <freejoint/>
+      <geom name="T4_plank" class="wood" type="box" size="0.015 0.35 0.5"/>
+    </body>
+  </worldbody>
+  <contact><exclude body1="T5_valve_housing" body2="T5_valve_wheel"/></contact>
+</mujoco>

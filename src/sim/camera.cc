@@ -1,0 +1,144 @@
+// The simulated depth camera: pixels → rays → Scene hits → sensor model
+// (range, incidence cut, depth noise, disparity quantisation) → organized
+// cloud with SPEC §11 labels.
+#include "afford/sim/camera.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace afford::sim {
+namespace {
+
+using Eigen::Vector3d;
+
+// Counter-based generator: one standard normal per (seed, pixel), whatever
+// the thread that computes it.
+std::uint64_t SplitMix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+double Normal(std::uint64_t seed, std::uint64_t pixel) {
+  std::uint64_t a = SplitMix(seed * 0xD1B54A32D192ED03ull + pixel);
+  std::uint64_t b = SplitMix(a);
+  double u1 = (double(a >> 11) + 0.5) * 0x1.0p-53, u2 = double(b >> 11) * 0x1.0p-53;
+  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
+}
+
+// Unit ray through pixel (u, v) in the optical frame.
+Vector3d PixelRay(const CameraOptions& o, int u, int v) {
+  return Vector3d((u - o.cx) / o.fx, (v - o.cy) / o.fy, 1).normalized();
+}
+
+// Measured depth for true depth z at pixel index i.
+double MeasuredDepth(const CameraOptions& o, double z, std::uint64_t i) {
+  if (!o.noise) return z;
+  if (o.sigma_coeff > 0) z += o.sigma_coeff * z * z * Normal(o.seed, i);
+  if (o.disparity_step > 0 && z > 0) {
+    double k = o.fx * o.baseline;
+    double d = std::round(k / z / o.disparity_step) * o.disparity_step;
+    z = d > 0 ? k / d : z;
+  }
+  return z;
+}
+
+std::uint32_t GeomColour(const mjModel* m, int g) {
+  int mat = m->geom_matid[g];
+  const float* c = mat >= 0 ? m->mat_rgba + 4 * mat : m->geom_rgba + 4 * g;
+  auto byte = [](float x) { return std::uint32_t(std::lround(std::clamp(x, 0.f, 1.f) * 255)); };
+  return byte(c[0]) << 16 | byte(c[1]) << 8 | byte(c[2]);
+}
+
+template <class PerPixel>
+void ForEachPixel(const CameraOptions& o, PerPixel&& f) {
+  int threads = o.threads;
+#ifdef _OPENMP
+  if (threads == 0) threads = omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1)
+#endif
+  for (int v = 0; v < o.height; ++v)
+    for (int u = 0; u < o.width; ++u) f(u, v, std::size_t(v) * o.width + u);
+}
+
+RayHit CastWith(const Scene& scene, const CameraOptions& o, const Vector3d& origin, const Vector3d& d) {
+  return o.caster == RayCaster::kMujoco ? scene.CastMujoco(origin, d) : scene.Cast(origin, d);
+}
+
+}  // namespace
+
+Status CameraOptions::Validate() const {
+  if (width <= 0 || height <= 0) return Fail("camera: width and height must be positive");
+  if (!(fx > 0) || !(fy > 0)) return Fail("camera: fx and fy must be positive");
+  if (!(min_range >= 0) || !(max_range > min_range)) return Fail("camera: expected 0 <= min_range < max_range");
+  if (!(max_incidence_deg > 0 && max_incidence_deg <= 90)) return Fail("camera: max_incidence_deg must be in (0, 90]");
+  if (!(sigma_coeff >= 0) || !(disparity_step >= 0) || !(baseline > 0))
+    return Fail("camera: sigma_coeff and disparity_step must be >= 0, baseline > 0");
+  if (threads < 0) return Fail("camera: threads must be >= 0");
+  return {};
+}
+
+Result<perception::Cloud> Capture(const World& world, const RigidPose& X_WC, const CameraOptions& o) {
+  if (auto s = o.Validate(); !s) return s.error();
+  Scene scene(world);
+  if (int g = scene.Inside(X_WC.t); g >= 0) {
+    const char* gn = mj_id2name(world.model(), mjOBJ_GEOM, g);
+    std::string geom = gn ? std::string(gn) : std::to_string(g);  // unnamed: its id
+    std::string body = world.bodies()[world.model()->geom_bodyid[g]].name;
+    char at[96];
+    std::snprintf(at, sizeof at, "(%.3f, %.3f, %.3f)", X_WC.t.x(), X_WC.t.y(), X_WC.t.z());
+    return Fail(world.name(), ": camera at ", at, " is inside geom '", geom, "' of body '",
+                body.empty() ? "world" : body, "'");
+  }
+  perception::Cloud c;
+  c.source = world.name();
+  c.width = o.width;
+  c.height = o.height;
+  c.X_WS = X_WC;
+  const std::size_t n = std::size_t(o.width) * o.height;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  c.points.assign(n, Eigen::Vector3f::Constant(nan));
+  c.labels.assign(n, 0);
+  c.rgb.assign(n, 0);
+  const double cos_max = std::cos(o.max_incidence_deg * std::numbers::pi / 180);
+  ForEachPixel(o, [&](int u, int v, std::size_t i) {
+    Vector3d dc = PixelRay(o, u, v), d = X_WC.R * dc;
+    RayHit h = CastWith(scene, o, X_WC.t, d);
+    if (h.geom < 0) return;
+    double z = h.t * dc.z();
+    if (z < o.min_range || z > o.max_range || -h.normal.dot(d) < cos_max) return;
+    double zm = MeasuredDepth(o, z, i);
+    Vector3d pc = o.noise ? Vector3d((u - o.cx) / o.fx * zm, (v - o.cy) / o.fy * zm, zm) : Vector3d(h.t * dc);
+    c.points[i] = (X_WC * pc).cast<float>();
+    c.labels[i] = world.GeomLabel(h.geom);
+    c.rgb[i] = GeomColour(world.model(), h.geom);
+  });
+  for (std::size_t i = 0; i < n; ++i) c.dropped += !c.valid(i);
+  return c;
+}
+
+std::vector<std::uint32_t> Render(const World& world, const RigidPose& X_WC, const CameraOptions& o) {
+  Scene scene(world);
+  std::vector<std::uint32_t> img(std::size_t(o.width) * o.height, 0);
+  ForEachPixel(o, [&](int u, int v, std::size_t i) {
+    Vector3d d = X_WC.R * PixelRay(o, u, v);
+    RayHit h = CastWith(scene, o, X_WC.t, d);
+    if (h.geom < 0) return;
+    double shade = 0.25 + 0.75 * std::abs(h.normal.dot(d));
+    std::uint32_t c = GeomColour(world.model(), h.geom), out = 0;
+    for (int k = 0; k < 3; ++k) out |= std::uint32_t(((c >> (8 * k)) & 255) * shade) << (8 * k);
+    img[i] = out;
+  });
+  return img;
+}
+
+}  // namespace afford::sim
