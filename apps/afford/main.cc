@@ -31,6 +31,8 @@ constexpr Command kCommands[] = {
      "per-stage perception timings against a PCL baseline"},
     {"bench", "hierarchy", afford::cmd::BenchHierarchy,
      "throughput of the affordance hierarchy evaluation"},
+    {"sim", "capture", afford::cmd::SimCapture,
+     "simulated depth frames of an MJCF world, labelled"},
 };
 
 void PrintHelp() {

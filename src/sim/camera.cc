@@ -28,11 +28,16 @@ std::uint64_t SplitMix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// Marsaglia's polar method on the pixel's own stream of uniforms.
 double Normal(std::uint64_t seed, std::uint64_t pixel) {
-  std::uint64_t a = SplitMix(seed * 0xD1B54A32D192ED03ull + pixel);
-  std::uint64_t b = SplitMix(a);
-  double u1 = (double(a >> 11) + 0.5) * 0x1.0p-53, u2 = double(b >> 11) * 0x1.0p-53;
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
+  std::uint64_t x = SplitMix(seed * 0xD1B54A32D192ED03ull + pixel);
+  for (;;) {
+    std::uint64_t a = SplitMix(x), b = SplitMix(a);
+    x = b;
+    double u = double(a >> 11) * 0x1.0p-52 - 1, v = double(b >> 11) * 0x1.0p-52 - 1;
+    double r = u * u + v * v;
+    if (r > 0 && r < 1) return u * std::sqrt(-2 * std::log(r) / r);
+  }
 }
 
 // Unit ray through pixel (u, v) in the optical frame.
@@ -46,7 +51,7 @@ double MeasuredDepth(const CameraOptions& o, double z, std::uint64_t i) {
   if (o.sigma_coeff > 0) z += o.sigma_coeff * z * z * Normal(o.seed, i);
   if (o.disparity_step > 0 && z > 0) {
     double k = o.fx * o.baseline;
-    double d = std::round(k / z / o.disparity_step) * o.disparity_step;
+    double d = std::floor(k / z / o.disparity_step + 0.5) * o.disparity_step;
     z = d > 0 ? k / d : z;
   }
   return z;
@@ -110,6 +115,8 @@ Result<perception::Cloud> Capture(const World& world, const RigidPose& X_WC, con
   c.labels.assign(n, 0);
   c.rgb.assign(n, 0);
   const double cos_max = std::cos(o.max_incidence_deg * std::numbers::pi / 180);
+  std::vector<std::uint32_t> colour(world.model()->ngeom);
+  for (int g = 0; g < world.model()->ngeom; ++g) colour[g] = GeomColour(world.model(), g);
   ForEachPixel(o, [&](int u, int v, std::size_t i) {
     Vector3d dc = PixelRay(o, u, v), d = X_WC.R * dc;
     RayHit h = CastWith(scene, o, X_WC.t, d);
@@ -120,7 +127,7 @@ Result<perception::Cloud> Capture(const World& world, const RigidPose& X_WC, con
     Vector3d pc = o.noise ? Vector3d((u - o.cx) / o.fx * zm, (v - o.cy) / o.fy * zm, zm) : Vector3d(h.t * dc);
     c.points[i] = (X_WC * pc).cast<float>();
     c.labels[i] = world.GeomLabel(h.geom);
-    c.rgb[i] = GeomColour(world.model(), h.geom);
+    c.rgb[i] = colour[h.geom];
   });
   for (std::size_t i = 0; i < n; ++i) c.dropped += !c.valid(i);
   return c;

@@ -5,7 +5,7 @@
 //   BM_CaptureBvh         afford's BVH ray caster (the default)
 //   BM_CaptureBvhThreads  the same over rows with 2 threads
 //   BM_BuildScene         building the BVH for the current state
-// Run: build/src/sim/sim_camera_benchmark --benchmark_repetitions=5
+// Run: build/bench/sim_camera_benchmark --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true   (docs/RESULTS.md)
 #include <benchmark/benchmark.h>
 

@@ -163,6 +163,41 @@ inline double EnterBox(const Vector3d& lo, const Vector3d& hi, const Vector3d& o
   return t0;
 }
 
+double HalfArea(const Vector3d& lo, const Vector3d& hi) {
+  Vector3d e = (hi - lo).cwiseMax(0);
+  return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+}
+
+// Surface-area heuristic: the split (axis, sorted by centroid, after k geoms)
+// that minimises area(L)·|L| + area(R)·|R|. Returns false when no split beats
+// keeping all geoms in one leaf.
+bool SahSplit(std::vector<Geom>& geoms, int first, int count, int* at) {
+  double best = kNone;
+  int best_axis = -1, best_k = 0;
+  std::vector<double> left(count);
+  for (int axis = 0; axis < 3; ++axis) {
+    std::sort(geoms.begin() + first, geoms.begin() + first + count, [axis](const Geom& a, const Geom& b) {
+      return a.lo[axis] + a.hi[axis] < b.lo[axis] + b.hi[axis];
+    });
+    Vector3d lo = Vector3d::Constant(kNone), hi = -lo;
+    for (int k = 0; k < count; ++k) {
+      lo = lo.cwiseMin(geoms[first + k].lo), hi = hi.cwiseMax(geoms[first + k].hi);
+      left[k] = HalfArea(lo, hi) * (k + 1);
+    }
+    lo = Vector3d::Constant(kNone), hi = -lo;
+    for (int k = count - 1; k > 0; --k) {
+      lo = lo.cwiseMin(geoms[first + k].lo), hi = hi.cwiseMax(geoms[first + k].hi);
+      double cost = left[k - 1] + HalfArea(lo, hi) * (count - k);
+      if (cost < best) best = cost, best_axis = axis, best_k = k;
+    }
+  }
+  std::sort(geoms.begin() + first, geoms.begin() + first + count, [best_axis](const Geom& a, const Geom& b) {
+    return a.lo[best_axis] + a.hi[best_axis] < b.lo[best_axis] + b.hi[best_axis];
+  });
+  *at = best_k;
+  return best_axis >= 0;
+}
+
 }  // namespace
 
 struct Scene::Impl {
@@ -181,26 +216,15 @@ int Scene::Impl::Build(int first, int count) {
   Node n;
   n.lo = Vector3d::Constant(kNone);
   n.hi = Vector3d::Constant(-kNone);
-  Vector3d clo = n.lo, chi = n.hi;
-  for (int i = first; i < first + count; ++i) {
-    n.lo = n.lo.cwiseMin(geoms[i].lo);
-    n.hi = n.hi.cwiseMax(geoms[i].hi);
-    Vector3d c = 0.5 * (geoms[i].lo + geoms[i].hi);
-    clo = clo.cwiseMin(c);
-    chi = chi.cwiseMax(c);
-  }
-  if (count <= 2) {
+  for (int i = first; i < first + count; ++i) n.lo = n.lo.cwiseMin(geoms[i].lo), n.hi = n.hi.cwiseMax(geoms[i].hi);
+  int k = 0;
+  if (count <= 2 || !SahSplit(geoms, first, count, &k)) {
     n.first = first, n.count = count;
     nodes[id] = n;
     return id;
   }
-  int axis;
-  (chi - clo).maxCoeff(&axis);
-  auto mid = geoms.begin() + first + count / 2;
-  std::nth_element(geoms.begin() + first, mid, geoms.begin() + first + count,
-                   [axis](const Geom& a, const Geom& b) { return a.lo[axis] + a.hi[axis] < b.lo[axis] + b.hi[axis]; });
-  int left = Build(first, count / 2);
-  int right = Build(first + count / 2, count - count / 2);
+  int left = Build(first, k);
+  int right = Build(first + k, count - k);
   n.first = left;
   n.count = -right;  // inner node: −(index of the right child); never 0, the root is 0
   nodes[id] = n;
