@@ -15,3 +15,4 @@ afford_add_test(sim_world_test SOURCES world_test.cc DEPS afford::sim LABELS sim
 afford_add_test(sim_camera_test SOURCES camera_test.cc DEPS afford::sim LABELS sim)
 afford_add_benchmark(sim_camera_benchmark SOURCES camera_benchmark.cc DEPS afford::sim)
 afford_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS afford::sim LABELS sim)
+afford_add_test(sim_perception_test SOURCES perception_test.cc DEPS afford::sim afford::hierarchy LABELS sim)
