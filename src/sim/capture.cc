@@ -150,16 +150,16 @@ Status WriteCapture(const World& world, const std::vector<View>& views, const st
   for (auto& [label, name] : world.LabelNames()) by_label[label].push_back(name);
   nlohmann::json lj = nlohmann::json::object();
   for (auto& [label, names] : by_label) lj[std::to_string(label)] = names;
-  if (auto s = WriteJson((fs::path(dir) / "labels.json").string(), {{"world", world.name()}, {"labels", lj}}); !s)
-    return s;
+  nlohmann::json labels = {{"schema", "afford.sim-labels/1"}, {"world", world.name()}, {"labels", lj}};
+  if (auto s = WriteJson((fs::path(dir) / "labels.json").string(), labels); !s) return s;
   nlohmann::json camera = {{"width", o.width}, {"height", o.height}, {"fx", o.fx}, {"fy", o.fy},
                            {"cx", o.cx}, {"cy", o.cy}, {"min_range", o.min_range},
                            {"max_range", o.max_range}, {"max_incidence_deg", o.max_incidence_deg},
                            {"noise", o.noise}, {"sigma_coeff", o.sigma_coeff},
                            {"baseline", o.baseline}, {"disparity_step", o.disparity_step},
                            {"seed", o.seed}};
-  return WriteJson((fs::path(dir) / "views.json").string(),
-                   {{"world", world.name()}, {"camera", camera}, {"views", vj}});
+  nlohmann::json all = {{"schema", "afford.sim-views/1"}, {"world", world.name()}, {"camera", camera}, {"views", vj}};
+  return WriteJson((fs::path(dir) / "views.json").string(), all);
 }
 
 Result<std::string> ResolveWorldPath(const std::string& w, const std::string& data_dir) {

@@ -15,14 +15,14 @@
 namespace afford::sim {
 namespace {
 
-struct Scene {
+struct Simulated {
   World world;
   perception::Cloud cloud;
   perception::Perception per;
   std::vector<int> label_of_primitive;  // majority label of its points
 };
 
-Scene Perceive(const char* world_name, const char* view) {
+Simulated Perceive(const char* world_name, const char* view) {
   auto w = World::Load(std::string(AFFORD_DATA_DIR) + "/worlds/" + world_name + ".xml");
   EXPECT_TRUE(w.ok()) << w.message();
   CameraOptions o;
@@ -33,7 +33,7 @@ Scene Perceive(const char* world_name, const char* view) {
   opts.threads = 1;
   auto per = perception::Perceive(*cloud, opts);
   EXPECT_TRUE(per.ok()) << per.message();
-  Scene s{std::move(*w), std::move(*cloud), std::move(*per), {}};
+  Simulated s{std::move(*w), std::move(*cloud), std::move(*per), {}};
   std::vector<std::map<int, int>> votes(s.per.primitives.size());
   for (std::size_t i = 0; i < s.cloud.size(); ++i)
     if (int p = s.per.primitive_of_point[i]; p >= 0) ++votes[p][s.cloud.labels[i]];
@@ -47,7 +47,7 @@ Scene Perceive(const char* world_name, const char* view) {
 }
 
 TEST(SimPerceptionTest, ClearPathFloorPipeAndBox) {
-  Scene s = Perceive("clear-path", "head_center");
+  Simulated s = Perceive("clear-path", "head_center");
   const int floor = 1, pipe = s.world.bodies()[s.world.BodyId("pipe")].label,
             box = s.world.bodies()[s.world.BodyId("fixed_box")].label;
   int floor_primitive = -1;

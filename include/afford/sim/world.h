@@ -83,7 +83,8 @@ class World {
   int BodyId(std::string_view name) const;
   // SPEC §11 label of geom g: 0 for afford's own bodies, 1–9 for the world
   // body's geoms in file order (9 from the ninth on), 10·(k+1) for the k-th
-  // other top-level body (k = 1, 2, …; its sub-bodies share its label).
+  // other body in MuJoCo's body order (k = 1, 2, …; all geoms of one body
+  // share its label, a child body — a drawer in its carcass — has its own).
   int GeomLabel(int geom) const { return geom_label_[geom]; }
   // Label → "body/geom" names (for labels.json).
   std::vector<std::pair<int, std::string>> LabelNames() const;
