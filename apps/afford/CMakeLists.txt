@@ -11,13 +11,21 @@ add_executable(afford
   cmd_validate_next.cc
   cmd_eval_table42.cc
   cmd_eval_ceilings.cc
+  cmd_sim_capture.cc
 )
 target_link_libraries(afford PRIVATE afford::io afford::hierarchy afford::perception
                       afford::fusion afford::memory afford::selection afford::evaluation)
+target_link_libraries(afford PRIVATE afford::sim)
 target_include_directories(afford PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 afford_add_test(afford_cli_test SOURCES afford_cli_test.cc DEPS afford::io afford::hierarchy)
 if(TARGET afford_cli_test)
   add_dependencies(afford_cli_test afford)
   target_compile_definitions(afford_cli_test PRIVATE AFFORD_BIN="$<TARGET_FILE:afford>")
+endif()
+
+afford_add_test(sim_cli_test SOURCES sim_cli_test.cc DEPS nlohmann_json::nlohmann_json)
+if(TARGET sim_cli_test)
+  add_dependencies(sim_cli_test afford)
+  target_compile_definitions(sim_cli_test PRIVATE AFFORD_BIN="$<TARGET_FILE:afford>")
 endif()

@@ -14,5 +14,6 @@ int BenchPerception(int argc, char** argv);   // afford bench perception (cmd_be
 int BenchHierarchy(int argc, char** argv);    // afford bench hierarchy (cmd_bench_hierarchy.cc)
 int EvalTable42(int argc, char** argv);       // afford eval table42    (cmd_eval_table42.cc)
 int EvalCeilings(int argc, char** argv);      // afford eval ceilings   (cmd_eval_ceilings.cc)
+int SimCapture(int argc, char** argv);        // afford sim capture     (cmd_sim_capture.cc)
 
 }  // namespace afford::cmd

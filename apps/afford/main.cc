@@ -35,6 +35,8 @@ constexpr Command kCommands[] = {
      "thesis Table 4.2's sampling sizes on scenes of the same areas"},
     {"eval", "ceilings", afford::cmd::EvalCeilings,
      "the highest belief each affordance can reach, per composition"},
+    {"sim", "capture", afford::cmd::SimCapture,
+     "simulated depth frames of an MJCF world, labelled"},
 };
 
 void PrintHelp() {
