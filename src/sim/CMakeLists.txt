@@ -8,3 +8,13 @@ afford_add_library(sim
   DEPS afford::core Eigen3::Eigen mujoco::mujoco)
 
 afford_add_test(sim_world_test SOURCES world_test.cc DEPS afford::sim LABELS sim)
+
+# The hands, reachability and the validation actions (docs/ACTIONS.md).
+afford_add_library(sim_actions
+  SOURCES
+    hands.cc
+    reach.cc
+    actions.cc
+  DEPS afford::sim afford::hierarchy afford::geometry nlohmann_json::nlohmann_json)
+afford_add_test(sim_actions_test SOURCES actions_test.cc DEPS afford::sim_actions LABELS sim)
+afford_add_test(sim_reach_test SOURCES reach_test.cc DEPS afford::sim_actions LABELS sim)
