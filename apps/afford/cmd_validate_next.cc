@@ -11,6 +11,7 @@
 #include "afford/fusion/fusion.h"
 #include "afford/memory/memory.h"
 #include "afford/selection/next_observation.h"
+#include "afford/selection/pose_candidates.h"
 #include "cli.h"
 #include "commands.h"
 
@@ -31,20 +32,21 @@ const char* KindName(sampling::ContactKind k) {
 }  // namespace
 
 int ValidateNext(int argc, char** argv) {
-  std::string db, affordance, strategy = "paper";
+  std::string db, affordance, strategy = "boundary";
   long scene = 0, primitive = 0, seed = 1, threads = 0;
   double top_fraction = 0.25;
   cli::Parser p("afford validate-next",
                 "Rebuilds the fused belief of a scene from the memory and chooses the next pose at\n"
-                "which to validate an affordance (thesis eq. 7.7 / Algorithm 3 with --strategy paper:\n"
-                "C = u + b*d, uniform among the top 25%). Prints the chosen pose (primitive, position,\n"
+                "which to validate an affordance (default --strategy boundary: the most uncertain pose\n"
+                "near the decision boundary, kernel-aware; --strategy paper is thesis eq. 7.7 /\n"
+                "Algorithm 3: C = u + b*d, uniform among the top 25%). Prints the chosen pose (primitive, position,\n"
                 "rotation), its belief (b, d, u) and the strategy's score and reason, and the command\n"
                 "that records the outcome. Poses already validated for this affordance are skipped.");
   p.Option("--db", "FILE", "memory database", &db, true);
   p.Integer("--scene", "ID", "scene id (see afford memory list)", &scene);
   p.Option("--affordance", "NAME", "pose-level affordance, e.g. G-Prismatic, Hold, Push", &affordance, true);
   p.Integer("--primitive", "ID", "only poses on this primitive (default: every primitive)", &primitive);
-  p.Option("--strategy", "NAME", "paper (default), boundary or spread", &strategy);
+  p.Option("--strategy", "NAME", "boundary (default), paper or spread", &strategy);
   p.Integer("--seed", "S", "seed of the strategy's random choice (default 1)", &seed);
   p.Number("--top-fraction", "F", "paper: fraction of the ranking drawn from (default 0.25)", &top_fraction);
   p.Integer("--threads", "N", "worker threads for the rebuild, 0 = all cores (default 0)", &threads);
@@ -82,66 +84,22 @@ int ValidateNext(int argc, char** argv) {
                      "-level; validate-next chooses single poses (pose-level affordances: A0-A2)");
 
   // Candidates: the poses of the chosen primitives, concatenated.
-  std::vector<std::size_t> prims;
-  if (primitive != 0) {
-    const int i = f.PrimitiveIndex(static_cast<int>(primitive));
-    if (i < 0) return cli::Fail("validate-next: --primitive: primitive " + std::to_string(primitive) + " is not in scene " + std::to_string(scene));
-    prims.push_back(static_cast<std::size_t>(i));
-  } else {
-    for (std::size_t i = 0; i < f.primitive_count(); ++i) prims.push_back(i);
-  }
-  std::vector<float> b, d, points;
-  std::vector<std::size_t> offset, observed;
-  const belief::KernelOptions kernel;
-  // 7-D points scaled so that exp(−|Δ|²/2) is the kernel δ of SPEC §4:
-  // position / σ_pos and quaternion (sign-fixed) · 2/σ_rot.
-  const float ps = static_cast<float>(1.0 / kernel.sigma_pos), qs = static_cast<float>(2.0 / kernel.sigma_rot);
-  for (std::size_t i : prims) {
-    const belief::Field* fld = f.Field(node, i);
-    if (!fld) return cli::Fail("validate-next: '" + affordance + "' was not evaluated");
-    offset.push_back(b.size());
-    const auto& s = f.sampling(i);
-    b.insert(b.end(), fld->b.begin(), fld->b.end());
-    d.insert(d.end(), fld->d.begin(), fld->d.end());
-    for (std::size_t j = 0; j < s.size(); ++j) {
-      const std::size_t c = s.contact_of(j);
-      const float sg = s.qw[j] < 0 ? -1.f : 1.f;
-      points.insert(points.end(), {s.cx[c] * ps, s.cy[c] * ps, s.cz[c] * ps, sg * s.qw[j] * qs, sg * s.qx[j] * qs,
-                                   sg * s.qy[j] * qs, sg * s.qz[j] * qs});
-    }
-    // Poses already validated for this affordance (a selective observation at the pose itself).
-    for (const auto& o : loaded->log) {
-      if (o.kind != fusion::ObservationKind::kSelective || o.affordance != affordance ||
-          o.primitive_id != f.primitive(i).id)
-        continue;
-      for (std::size_t j = 0; j < s.size(); ++j) {
-        const std::size_t c = s.contact_of(j);
-        const float t[3] = {s.cx[c], s.cy[c], s.cz[c]}, q[4] = {s.qw[j], s.qx[j], s.qy[j], s.qz[j]};
-        if (belief::Kernel(kernel, t, q, o.pose.t.data(), o.pose.q.data()) > 0.999f) observed.push_back(offset.back() + j);
-      }
-    }
-  }
-  if (b.empty()) return cli::Fail("validate-next: no candidate poses");
-  selection::Candidates cand;
-  cand.b = b;
-  cand.d = d;
-  cand.points = points;
-  cand.dim = 7;
-  cand.observed = observed;
+  if (primitive != 0 && f.PrimitiveIndex(static_cast<int>(primitive)) < 0)
+    return cli::Fail("validate-next: --primitive: primitive " + std::to_string(primitive) + " is not in scene " + std::to_string(scene));
+  auto cand = selection::BuildPoseCandidates(f, loaded->log, node, static_cast<int>(primitive));
+  if (!cand) return cli::Fail("validate-next: " + cand.message());
   std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
-  auto choice = selection::SelectNext(so, cand, rng);
+  auto choice = selection::SelectNext(so, cand->View(), rng);
   if (!choice) return cli::Fail("validate-next: " + choice.message());
 
-  std::size_t k = 0;
-  while (k + 1 < prims.size() && offset[k + 1] <= choice->index) ++k;
-  const std::size_t pi = prims[k], j = choice->index - offset[k];
+  const auto [pi, j] = cand->Locate(choice->index);
   const auto& s = f.sampling(pi);
   const std::size_t c = s.contact_of(j);
   const int pid = f.primitive(pi).id;
   std::printf("validate-next: scene %ld, affordance %s, strategy %s, seed %ld\n", scene, affordance.c_str(),
               std::string(selection::ToString(*strat)).c_str(), seed);
   std::printf("fused belief rebuilt from %zu observations in %.1f ms; %zu candidate poses on %zu primitive(s), %zu already validated\n",
-              loaded->log.size(), load_ms, b.size(), prims.size(), observed.size());
+              loaded->log.size(), load_ms, cand->b.size(), cand->prims.size(), cand->validated);
   std::printf("chosen: primitive %d, pose %zu (contact %zu, rotation %d, %s)\n", pid, j, c, s.rotation_of(j),
               KindName(s.kind[c]));
   std::printf("  position  %.4f, %.4f, %.4f  (m, world)\n", s.cx[c], s.cy[c], s.cz[c]);

@@ -12,5 +12,6 @@ int Memory(int argc, char** argv);            // afford memory ...      (cmd_mem
 int ValidateNext(int argc, char** argv);      // afford validate-next   (cmd_validate_next.cc)
 int BenchPerception(int argc, char** argv);   // afford bench perception (cmd_bench_perception.cc)
 int BenchHierarchy(int argc, char** argv);    // afford bench hierarchy (cmd_bench_hierarchy.cc)
+int SimValidate(int argc, char** argv);       // afford sim validate    (cmd_sim_validate.cc)
 
 }  // namespace afford::cmd

@@ -31,6 +31,8 @@ constexpr Command kCommands[] = {
      "per-stage perception timings against a PCL baseline"},
     {"bench", "hierarchy", afford::cmd::BenchHierarchy,
      "throughput of the affordance hierarchy evaluation"},
+    {"sim", "validate", afford::cmd::SimValidate,
+     "run validation actions in a simulated world into the memory"},
 };
 
 void PrintHelp() {

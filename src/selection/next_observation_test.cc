@@ -33,6 +33,15 @@ Candidates Make(const std::vector<float>& b, const std::vector<float>& d,
   return c;
 }
 
+// The thesis's rule (eq. 7.7); the default strategy is boundary.
+Options PaperOptions() {
+  Options o;
+  o.strategy = Strategy::kPaper;
+  return o;
+}
+
+TEST(Options, DefaultStrategyIsBoundary) { EXPECT_EQ(Options{}.strategy, Strategy::kBoundary); }
+
 TEST(Strategy, NamesRoundTrip) {
   for (Strategy s : AllStrategies()) EXPECT_EQ(StrategyFromString(ToString(s)), s);
   EXPECT_EQ(AllStrategies().front(), Strategy::kPaper);
@@ -59,11 +68,11 @@ TEST(Options, ValidateSaysWhatIsWrong) {
 TEST(SelectNext, RejectsMalformedCandidates) {
   std::mt19937_64 rng(1);
   std::vector<float> b(4, 0.0f), d(3, 0.0f), d4(4, 0.0f);
-  EXPECT_FALSE(SelectNext({}, Make(b, d), rng).ok());
+  EXPECT_FALSE(SelectNext(PaperOptions(), Make(b, d), rng).ok());
   std::vector<float> empty;
-  EXPECT_FALSE(SelectNext({}, Make(empty, empty), rng).ok());
-  EXPECT_FALSE(SelectNext({}, Make(b, d4, {7}), rng).ok());           // index out of range
-  EXPECT_FALSE(SelectNext({}, Make(b, d4, {0, 1, 2, 3}), rng).ok());  // all observed
+  EXPECT_FALSE(SelectNext(PaperOptions(), Make(empty, empty), rng).ok());
+  EXPECT_FALSE(SelectNext(PaperOptions(), Make(b, d4, {7}), rng).ok());           // index out of range
+  EXPECT_FALSE(SelectNext(PaperOptions(), Make(b, d4, {0, 1, 2, 3}), rng).ok());  // all observed
   Options spread;
   spread.strategy = Strategy::kSpread;
   auto r = SelectNext(spread, Make(b, d4), rng);  // no points
@@ -73,7 +82,7 @@ TEST(SelectNext, RejectsMalformedCandidates) {
   std::vector<float> pts(7, 0.0f);  // not N*dim
   c.points = pts;
   c.dim = 2;
-  EXPECT_FALSE(SelectNext({}, c, rng).ok());
+  EXPECT_FALSE(SelectNext(PaperOptions(), c, rng).ok());
 }
 
 TEST(Paper, VacuousBeliefGivesUniformFirstPick) {
@@ -83,7 +92,7 @@ TEST(Paper, VacuousBeliefGivesUniformFirstPick) {
   std::vector<int> hits(n, 0);
   Workspace ws;
   for (int t = 0; t < 3000; ++t) {
-    auto r = SelectNext({}, Make(b, d), rng, &ws);
+    auto r = SelectNext(PaperOptions(), Make(b, d), rng, &ws);
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r->pool, n);  // every pose ties at C = 1
     ++hits[r->index];
@@ -107,7 +116,7 @@ TEST(Paper, PicksOnlyFromTheTopQuarter) {
   std::mt19937_64 rng(3);
   std::set<std::size_t> seen;
   for (int t = 0; t < 2000; ++t) {
-    auto r = SelectNext({}, Make(b, d), rng);
+    auto r = SelectNext(PaperOptions(), Make(b, d), rng);
     ASSERT_TRUE(r.ok());
     EXPECT_GE(c[r->index], cut);
     EXPECT_EQ(r->pool, 250u);
@@ -123,13 +132,13 @@ TEST(Paper, TiesAtTheCutAreIncludedAndObservedExcluded) {
   std::vector<float> d(8, 0.0f);
   std::mt19937_64 rng(5);
   for (int t = 0; t < 50; ++t) {
-    auto r = SelectNext({}, Make(b, d), rng);
+    auto r = SelectNext(PaperOptions(), Make(b, d), rng);
     ASSERT_TRUE(r.ok());
     EXPECT_LT(r->index, 2u);
   }
   // Observing pose 0 leaves 7 free poses: ⌈0.25·7⌉ = 2, the cut is C = 0.5,
   // so every free pose ties into the pool.
-  auto r = SelectNext({}, Make(b, d, {0}), rng);
+  auto r = SelectNext(PaperOptions(), Make(b, d, {0}), rng);
   ASSERT_TRUE(r.ok());
   EXPECT_NE(r->index, 0u);
   EXPECT_EQ(r->pool, 7u);
@@ -319,7 +328,7 @@ TEST(SelectNext, DeterministicForASeed) {
 TEST(SelectNext, ReasonNamesTheScoreComponents) {
   std::vector<float> b(10, 0.0f), d(10, 0.0f);
   std::mt19937_64 rng(1);
-  auto r = SelectNext({}, Make(b, d), rng);
+  auto r = SelectNext(PaperOptions(), Make(b, d), rng);
   ASSERT_TRUE(r.ok());
   EXPECT_NE(r->reason.find("paper: C = u + b*d = 1.000"), std::string::npos) << r->reason;
   EXPECT_NE(r->reason.find("10 top-25%"), std::string::npos) << r->reason;

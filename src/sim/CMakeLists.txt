@@ -18,3 +18,9 @@ afford_add_library(sim_actions
   DEPS afford::sim afford::hierarchy afford::geometry nlohmann_json::nlohmann_json)
 afford_add_test(sim_actions_test SOURCES actions_test.cc DEPS afford::sim_actions LABELS sim)
 afford_add_test(sim_reach_test SOURCES reach_test.cc DEPS afford::sim_actions LABELS sim)
+
+# Validation in simulation into the memory (afford sim validate).
+afford_add_library(sim_validate SOURCES validate.cc
+  DEPS afford::sim_actions afford::memory afford::selection_scene nlohmann_json::nlohmann_json)
+afford_add_test(sim_validate_test SOURCES validate_test.cc DEPS afford::sim_validate LABELS sim)
+afford_add_benchmark(sim_actions_benchmark SOURCES actions_benchmark.cc DEPS afford::sim_actions)

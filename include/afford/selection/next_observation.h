@@ -111,7 +111,10 @@ struct Candidates {
 };
 
 struct Options {
-  Strategy strategy = Strategy::kPaper;
+  // Default boundary (it reaches a given F1 with fewer validations,
+  // docs/SYNTHETIC.md, and on a whole scene paper's top 25% by C is mostly
+  // tied, irrelevant surfaces); kPaper is the thesis's rule.
+  Strategy strategy = Strategy::kBoundary;
   // paper: fraction of the ranking to draw from (thesis: 25%). In (0, 1].
   double top_fraction = 0.25;
   // boundary: exploration weight α ∈ [0, 1] and uncertainty exponent p ≥ 0.

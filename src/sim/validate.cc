@@ -1,0 +1,214 @@
+// Validation in simulation into the memory (validate.h).
+#include "afford/sim/validate.h"
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "afford/hierarchy/embodiment.h"
+#include "afford/selection/pose_candidates.h"
+
+namespace afford::sim {
+namespace {
+
+RigidPose FromIsometry(const Eigen::Isometry3d& X) {
+  RigidPose r;
+  r.R = X.rotation();
+  r.t = X.translation();
+  return r;
+}
+
+fusion::Pose ToPose(const RigidPose& X) {
+  const Eigen::Quaterniond q(X.R);
+  fusion::Pose p;
+  p.t = {static_cast<float>(X.t.x()), static_cast<float>(X.t.y()), static_cast<float>(X.t.z())};
+  p.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
+  return p;
+}
+
+nlohmann::json PoseJson(const RigidPose& X) {
+  const Eigen::Quaterniond q(X.R);
+  return {{"position", {X.t.x(), X.t.y(), X.t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+}  // namespace
+
+Result<std::string> ResolveWorld(const std::string& w) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(w, ec)) return w;
+  const std::string bundled = hierarchy::DataDir() + "/worlds/" + w + ".xml";
+  if (w.find('/') == std::string::npos && std::filesystem::is_regular_file(bundled, ec)) return bundled;
+  return Fail("unknown world '", w, "' (not a file, and no bundled world ", bundled, ")");
+}
+
+Status ValidationOptions::Validate() const {
+  if (!(eta >= 0 && eta <= 1)) return Fail("eta: expected a number in [0, 1], got ", eta);
+  return action.Validate();
+}
+
+Result<ValidationSession> ValidationSession::Open(memory::Memory* memory, std::int64_t scene_id,
+                                                  const std::string& world, const ValidationOptions& options) {
+  if (auto s = options.Validate(); !s) return s.error();
+  auto path = ResolveWorld(world);
+  if (!path) return path.error();
+  fusion::FusedScene::Options fo;
+  fo.evaluation.bimanual = true;
+  auto loaded = memory::LoadScene(*memory, scene_id, fo);
+  if (!loaded) return loaded.error();
+  auto robot = hierarchy::LoadEmbodiment(loaded->record.robot);
+  if (!robot) return robot.error();
+  ActionOptions ao = options.action;
+  ao.hands.hands = 2;
+  auto w = World::Load(*path, HandsMjcf(*robot, ao.hands));
+  if (!w) return w.error();
+  ValidationSession s;
+  s.memory_ = memory;
+  s.scene_id_ = scene_id;
+  s.world_path_ = *path;
+  s.options_ = options;
+  s.options_.action = ao;
+  s.robot_ = *robot;
+  s.scene_ = std::make_unique<memory::LoadedScene>(std::move(*loaded));
+  s.world_ = std::make_unique<World>(std::move(*w));
+  auto runner = ActionRunner::Create(s.world_.get(), s.robot_, ao);
+  if (!runner) return runner.error();
+  s.runner_ = std::make_unique<ActionRunner>(std::move(*runner));
+  s.reach_ = std::make_unique<Reach>(s.robot_.reach, s.world_->RobotBase());
+  return s;
+}
+
+Status ValidationSession::CheckPose(int node, int primitive_id, long pose, long pose2, std::size_t* prim) const {
+  const fusion::FusedScene& f = scene_->fused;
+  const int i = f.PrimitiveIndex(primitive_id);
+  if (i < 0) return Fail("primitive ", primitive_id, " is not in scene ", scene_id_);
+  *prim = static_cast<std::size_t>(i);
+  const auto n = static_cast<long>(f.sampling(*prim).size());
+  const bool pair = f.hierarchy().nodes()[static_cast<std::size_t>(node)].level == hierarchy::Level::kPair;
+  if (pose < 0 || pose >= n) return Fail("pose ", pose, " is not a pose of primitive ", primitive_id, " (0..", n - 1, ")");
+  if (pair && (pose2 < 0 || pose2 >= n || pose2 == pose))
+    return Fail("a pair affordance needs a second pose (0..", n - 1, ", not ", pose, "), got ", pose2);
+  if (!pair && pose2 >= 0) return Fail("a single-pose affordance takes no second pose");
+  return {};
+}
+
+Result<ValidationStep> ValidationSession::Validate(const std::string& affordance, int primitive_id, long pose,
+                                                   long pose2) {
+  fusion::FusedScene& f = scene_->fused;
+  const int node = f.hierarchy().Find(affordance);
+  if (node < 0) return Fail("affordance '", affordance, "' is not a node of the hierarchy");
+  auto type = ActionForAffordance(affordance);
+  if (!type) return type.error();
+  std::size_t pi = 0;
+  if (auto s = CheckPose(node, primitive_id, pose, pose2, &pi); !s) return s.error();
+  if (auto s = CheckPrimitiveType(*type, f.primitive(pi)); !s) return s.error();
+
+  ValidationStep st;
+  st.affordance = affordance;
+  st.primitive_id = primitive_id;
+  st.pose = static_cast<std::size_t>(pose);
+  st.pose2 = pose2;
+  const auto& s = f.sampling(pi);
+  st.X_WE = FromIsometry(s.Pose(st.pose));
+  if (pose2 >= 0) st.X_WE2 = FromIsometry(s.Pose(static_cast<std::size_t>(pose2)));
+  st.reach = pose2 >= 0 ? reach_->Check(st.X_WE, st.X_WE2) : reach_->Check(st.X_WE);
+  if (!st.reach.reachable)
+    return Fail("pose ", pose, pose2 >= 0 ? " / " + std::to_string(pose2) : std::string(), " of primitive ",
+                primitive_id, " is unreachable from the robot base: ", st.reach.reason);
+
+  ActionRequest q;
+  q.type = *type;
+  q.X_WE = st.X_WE;
+  q.X_WE2 = st.X_WE2;
+  q.keep_effect = options_.keep_effect;
+  TurnAxis(f.primitive(pi), &q.axis, &q.center);
+  auto r = runner_->Run(q);
+  if (!r) return r.error();
+  st.result = std::move(*r);
+
+  // Provenance with the action; then the observation, linked to it.
+  nlohmann::json details = nlohmann::json::parse(st.result.ToJson());
+  details["affordance"] = affordance;
+  details["primitive"] = primitive_id;
+  details["pose"] = pose;
+  if (pose2 >= 0) details["pose2"] = pose2;
+  details["world"] = world_path_;
+  details["robot"] = robot_.name;
+  details["base"] = PoseJson(world_->RobotBase());
+  details["hand_pose"] = PoseJson(st.X_WE);
+  memory::ActionRecord a;
+  a.scene_id = scene_id_;
+  a.name = "validate-" + std::string(ToString(*type));
+  a.outcome = std::string(ToString(st.result.outcome));
+  a.details = details.dump();
+  auto aid = memory_->AddAction(a);
+  if (!aid) return aid.error();
+  st.action_id = *aid;
+
+  const belief::Field* fld = f.Field(node, pi);
+  if (fld) st.b_before = st.b_after = fld->b[st.pose], st.d_before = st.d_after = fld->d[st.pose];
+  if (st.result.outcome == Outcome::kInconclusive) return st;
+  fusion::Observation o = fusion::Selective(affordance, primitive_id, ToPose(st.X_WE),
+                                            st.result.outcome == Outcome::kConfirmed, options_.eta);
+  if (pose2 >= 0) {
+    o.kind = fusion::ObservationKind::kSelectivePair;
+    o.pose2 = ToPose(st.X_WE2);
+  }
+  o.source = fusion::Source::kValidation;
+  o.action = a.name;
+  o.action_id = st.action_id;
+  auto oid = memory_->AddObservation(scene_id_, o);
+  if (!oid) return oid.error();
+  st.observation_id = *oid;
+  o.id = *oid;
+  auto stored = memory_->GetObservation(*oid);  // fuse exactly what the log holds
+  if (!stored) return stored.error();
+  if (auto fr = f.Add(*stored); !fr) return fr.error();
+  scene_->log.push_back(*stored);
+  f.Refresh();
+  if ((fld = f.Field(node, pi))) st.b_after = fld->b[st.pose], st.d_after = fld->d[st.pose];
+  return st;
+}
+
+Result<std::vector<ValidationStep>> ValidationSession::Loop(const std::string& affordance, int primitive_id,
+                                                            int rounds, const selection::Options& strategy,
+                                                            std::uint64_t seed) {
+  const fusion::FusedScene& f = scene_->fused;
+  const int node = f.hierarchy().Find(affordance);
+  if (node < 0) return Fail("affordance '", affordance, "' is not a node of the hierarchy");
+  if (f.hierarchy().nodes()[static_cast<std::size_t>(node)].level != hierarchy::Level::kPose)
+    return Fail("the validation loop chooses single poses; '", affordance, "' is not pose-level (validate pairs one by one)");
+  if (auto t = ActionForAffordance(affordance); !t) return t.error();
+  if (rounds < 0) return Fail("rounds: expected a count >= 0, got ", rounds);
+  if (auto s = strategy.Validate(); !s) return s.error();
+  selection::Options so = strategy;
+  so.kernel_sigma = 1.0;  // the candidates' points are in kernel units
+  std::mt19937_64 rng(seed);
+  // Unreachable poses and poses tried without an observation are never chosen.
+  std::vector<std::vector<char>> skip(f.primitive_count());
+  for (std::size_t i = 0; i < f.primitive_count(); ++i) {
+    const auto& s = f.sampling(i);
+    const bool typed = CheckPrimitiveType(*ActionForAffordance(affordance), f.primitive(i)).ok();
+    skip[i].assign(s.size(), 0);
+    for (std::size_t j = 0; j < s.size(); ++j)
+      skip[i][j] = !typed || !reach_->Check(FromIsometry(s.Pose(j))).reachable;
+  }
+  std::vector<ValidationStep> steps;
+  for (int r = 0; r < rounds; ++r) {
+    auto cand = selection::BuildPoseCandidates(f, scene_->log, node, primitive_id,
+                                               [&](std::size_t i, std::size_t j) { return skip[i][j] != 0; });
+    if (!cand) return cand.error();
+    if (cand->observed.size() >= cand->b.size()) break;  // nothing left to try
+    auto choice = selection::SelectNext(so, cand->View(), rng);
+    if (!choice) return choice.error();
+    const auto [pi, j] = cand->Locate(choice->index);
+    auto st = Validate(affordance, f.primitive(pi).id, static_cast<long>(j));
+    if (!st) return st.error();
+    st->why = choice->reason;
+    if (st->observation_id == 0) skip[pi][j] = 1;
+    steps.push_back(std::move(*st));
+  }
+  return steps;
+}
+
+}  // namespace afford::sim
