@@ -298,6 +298,49 @@ TEST(Cli, MemoryAndValidateNextFlow) {
   ExpectOneLineError(Afford("validate-next --db " + db + " --scene 1 --affordance Hold --strategy best"), "unknown strategy");
 }
 
+TEST(Cli, SimValidateRecordsOutcomesAndRejectsBadInput) {
+  const std::string dir = ::testing::TempDir() + "afford_cli_sim/";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string db = dir + "m.db", world = "apps/afford/testdata/sim_table.xml";
+  CmdResult r = Afford("memory add-scene --db " + db + " --primitives apps/afford/testdata/sim_table.json --name table");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // validate-next chooses with boundary unless told otherwise.
+  r = Afford("validate-next --db " + db + " --scene 1 --affordance Push --primitive 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("strategy boundary"), std::string::npos) << r.out;
+  const auto at = r.out.find("pose ", r.out.find("chosen: primitive 1"));
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string pose = std::to_string(std::stol(r.out.substr(at + 5)));
+  const std::string base = "sim validate --world " + world + " --db " + db + " --scene 1";
+  r = Afford(base + " --affordance Push --primitive 1 --pose " + pose);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("push at primitive 1 pose " + pose), std::string::npos) << r.out;
+  EXPECT_TRUE(r.out.find("confirmed") != std::string::npos || r.out.find("refuted") != std::string::npos ||
+              r.out.find("inconclusive") != std::string::npos) << r.out;
+  r = Afford(base + " --affordance Push --rounds 2 --strategy paper");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 validations (paper)"), std::string::npos) << r.out;
+  // Bad input: one line, non-zero, and nothing written.
+  r = Afford("memory export --db " + db + " --out " + dir + "before.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ExpectOneLineError(Afford(base + " --affordance Push --primitive 3 --pose 0"), "unreachable");
+  ExpectOneLineError(Afford(base + " --affordance Turn --primitive 2 --pose 0"), "sphere");
+  ExpectOneLineError(Afford(base + " --affordance Push --primitive 1 --pose 99999999"), "is not a pose");
+  ExpectOneLineError(Afford(base + " --affordance Push --primitive 9 --pose 0"), "primitive 9");
+  ExpectOneLineError(Afford(base + " --affordance Fly --primitive 1 --pose 0"), "Fly");
+  ExpectOneLineError(Afford("sim validate --world nowhere --db " + db + " --scene 1 --affordance Push --primitive 1 --pose 0"),
+                     "unknown world 'nowhere'");
+  r = Afford("memory export --db " + db + " --out " + dir + "after.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream b(dir + "before.json"), a(dir + "after.json");
+  const std::string before((std::istreambuf_iterator<char>(b)), {}), after((std::istreambuf_iterator<char>(a)), {});
+  EXPECT_EQ(before, after);
+  EXPECT_NE(before.find("validate-push"), std::string::npos);
+  r = Afford("memory rebuild --db " + db + " --scene 1 --columns Push");
+  ASSERT_EQ(r.code, 0) << r.err;
+}
+
 TEST(Cli, HelpOnEveryCommand) {
   for (const char* c : {"evaluate", "detect", "eval segmentation", "eval synthetic", "memory", "validate-next",
                         "bench perception", "bench hierarchy"}) {

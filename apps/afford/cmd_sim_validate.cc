@@ -11,6 +11,12 @@ namespace afford::cmd {
 
 namespace {
 
+void PrintHeader(const sim::World& w, long scene) {
+  const auto& base = w.RobotBase();
+  std::printf("world %s, scene %ld, robot base at %.3f, %.3f, %.3f\n", w.name().c_str(), scene, base.t.x(),
+              base.t.y(), base.t.z());
+}
+
 void PrintStep(const sim::ValidationStep& s) {
   const auto& r = s.result;
   std::printf("%s at primitive %d pose %zu%s: %s — %s\n", std::string(sim::ToString(r.type)).c_str(), s.primitive_id,
@@ -68,12 +74,10 @@ int SimValidate(int argc, char** argv) {
   auto session = sim::ValidationSession::Open(&*mem, scene, world, vo);
   if (!session) return cli::Fail("sim validate: " + session.message());
   for (const auto& w : session->scene().warnings) std::fprintf(stderr, "afford: warning: %s\n", w.c_str());
-  const auto& base = session->world().RobotBase();
-  std::printf("world %s, scene %ld, robot base at %.3f, %.3f, %.3f\n", session->world().name().c_str(), scene,
-              base.t.x(), base.t.y(), base.t.z());
   if (rounds == 0) {
     auto st = session->Validate(affordance, static_cast<int>(primitive), pose, pose2);
     if (!st) return cli::Fail("sim validate: " + st.message());
+    PrintHeader(session->world(), scene);
     PrintStep(*st);
     return 0;
   }
@@ -82,6 +86,7 @@ int SimValidate(int argc, char** argv) {
   auto steps = session->Loop(affordance, static_cast<int>(primitive), static_cast<int>(rounds), so,
                              static_cast<std::uint64_t>(seed));
   if (!steps) return cli::Fail("sim validate: " + steps.message());
+  PrintHeader(session->world(), scene);
   int confirmed = 0, refuted = 0;
   for (const auto& s : *steps) {
     PrintStep(s);

@@ -25,17 +25,33 @@ void RunAction(benchmark::State& state, const std::string& bodies, ActionType ty
   q.X_WE2 = X2;
   q.axis = axis;
   q.center = center;
-  double sim = 0, wall = 0;
+  double sim = 0, wall = 0, steps = 0;
   std::string outcome;
   for (auto _ : state) {
     auto r = runner->Run(q);
     sim += r->sim_time;
+    steps += r->steps;
     wall += r->wall_ms / 1000;
     outcome = std::string(ToString(r->outcome));
   }
   state.counters["sim_s"] = sim / static_cast<double>(state.iterations());
+  state.counters["steps"] = steps / static_cast<double>(state.iterations());
   state.counters["realtime_x"] = sim / wall;
   state.SetLabel(outcome);
+}
+
+// Baseline: the same world stepped without any controller (hands parked),
+// as many steps as a push takes (about 250).
+void BM_Baseline250Steps(benchmark::State& state) {
+  auto robot = hierarchy::LoadEmbodiment("armar3");
+  auto world = World::FromXml(Wrap(kBoxes), "bench.xml", HandsMjcf(*robot));
+  if (!world.ok()) return state.SkipWithError(world.message().c_str());
+  auto runner = ActionRunner::Create(&*world, *robot);
+  const Snapshot s0 = world->Save();
+  for (auto _ : state) {
+    world->Step(250);
+    world->Restore(s0);
+  }
 }
 
 void BM_PushFreeBox(benchmark::State& s) { RunAction(s, kBoxes, ActionType::kPush, PoseAt({0.5, 0, 0.1}, X_, Z_)); }
@@ -53,6 +69,7 @@ void BM_BiTurnValve(benchmark::State& s) {
             {0.6, 0, 1});
 }
 
+BENCHMARK(BM_Baseline250Steps)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PushFreeBox)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PushFixedBox)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SupportFloor)->Unit(benchmark::kMillisecond);
