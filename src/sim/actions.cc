@@ -310,14 +310,18 @@ void Program::Hold(const ActionRequest& q, int target) {
   const RigidPose from = h_->Pose(0);
   r_->limit = lim_.hold_pull;
   const double back = 0.03;
+  bool resisted = false;
   Move({0}, [&](int, double s) { RigidPose T = from; T.t -= s * back * z; return T; }, back / opt_.act_speed,
-       [&] { return Force(0).dot(z) >= lim_.hold_pull || !Holding(0, target); });
+       [&] { return (resisted = Force(0).dot(z) >= lim_.hold_pull) || !Holding(0, target); });
   if (aborted_) return;
   char buf[160];
   std::snprintf(buf, sizeof buf, "both fingers on %s; pulled back with %.1f N (test %.0f N)", BodyName(target).c_str(),
                 std::max(0.0, Force(0).dot(z)), lim_.hold_pull);
-  if (Holding(0, target)) return Decide(Outcome::kConfirmed, buf);
-  Decide(Outcome::kRefuted, BodyName(target) + " slipped out of the hand under the pull");
+  if (!Holding(0, target)) return Decide(Outcome::kRefuted, BodyName(target) + " slipped out of the hand under the pull");
+  // Hold = G-Prismatic ∧ Fixed: what follows the hand without resisting is no hold.
+  if (q.type == ActionType::kHold && !resisted)
+    return Decide(Outcome::kRefuted, BodyName(target) + " follows the hand: graspable, but nothing to hold on to");
+  Decide(Outcome::kConfirmed, buf);
 }
 
 void Program::Lift(const ActionRequest& q, const std::vector<int>& hands, const std::vector<RigidPose>& X,

@@ -136,6 +136,19 @@ TEST_F(ActionsTest, GraspBarHandleConfirmedInnerCornerRefuted) {
   EXPECT_EQ(face.outcome, Outcome::kRefuted) << face.reason;
 }
 
+TEST_F(ActionsTest, HoldNeedsAFixedBodyGraspDoesNot) {
+  Load(kPipeAndBlock);
+  // A light loose tube (0.2 kg) is prismatically graspable but follows the
+  // hand: no hold.
+  const auto grasp = Run(ActionType::kGrasp, PoseAt({0.6, -1, 0.06}, -Z_, X_));
+  EXPECT_EQ(grasp.outcome, Outcome::kConfirmed) << grasp.reason;
+  const auto hold = Run(ActionType::kHold, PoseAt({0.6, -1, 0.06}, -Z_, X_));
+  EXPECT_EQ(hold.outcome, Outcome::kRefuted) << hold.reason;
+  // The 200 kg block resists the pull: it can be held.
+  const auto block = Run(ActionType::kHold, PoseAt({0.6, 1, 0.30}, -Z_, X_));
+  EXPECT_EQ(block.outcome, Outcome::kConfirmed) << block.reason;
+}
+
 TEST_F(ActionsTest, SupportOnTheFloorConfirmed) {
   Load(kBoxes);
   const auto floor = Run(ActionType::kSupport, PoseAt({0.6, -0.6, 0}, -Z_, X_));

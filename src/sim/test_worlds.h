@@ -83,6 +83,8 @@ inline std::string Valves() {
 constexpr const char* kPipeAndBlock = R"(
   <body name="pipe" pos="0.6 0 0.03"><freejoint/>
     <geom type="capsule" fromto="0 -0.25 0 0 0.25 0" size="0.03" mass="1"/></body>
-  <body name="block" pos="0.6 1 0.15"><freejoint/><geom type="box" size="0.04 0.3 0.15" mass="200"/></body>)";
+  <body name="block" pos="0.6 1 0.15"><freejoint/><geom type="box" size="0.04 0.3 0.15" mass="200"/></body>
+  <body name="tube" pos="0.6 -1 0.03"><freejoint/>
+    <geom type="capsule" fromto="0 -0.25 0 0 0.25 0" size="0.03" mass="0.2"/></body>)";
 
 }  // namespace afford::sim::test_worlds

@@ -146,7 +146,10 @@ Result<ValidationStep> ValidationSession::Validate(const std::string& affordance
   st.action_id = *aid;
 
   const belief::Field* fld = f.Field(node, pi);
-  if (fld) st.b_before = st.b_after = fld->b[st.pose], st.d_before = st.d_after = fld->d[st.pose];
+  if (fld) {
+    st.b_before = st.b_after = fld->b[st.pose];
+    st.d_before = st.d_after = fld->d[st.pose];
+  }
   if (st.result.outcome == Outcome::kInconclusive) return st;
   fusion::Observation o = fusion::Selective(affordance, primitive_id, ToPose(st.X_WE),
                                             st.result.outcome == Outcome::kConfirmed, options_.eta);
@@ -160,13 +163,15 @@ Result<ValidationStep> ValidationSession::Validate(const std::string& affordance
   auto oid = memory_->AddObservation(scene_id_, o);
   if (!oid) return oid.error();
   st.observation_id = *oid;
-  o.id = *oid;
   auto stored = memory_->GetObservation(*oid);  // fuse exactly what the log holds
   if (!stored) return stored.error();
   if (auto fr = f.Add(*stored); !fr) return fr.error();
   scene_->log.push_back(*stored);
   f.Refresh();
-  if ((fld = f.Field(node, pi))) st.b_after = fld->b[st.pose], st.d_after = fld->d[st.pose];
+  if ((fld = f.Field(node, pi))) {
+    st.b_after = fld->b[st.pose];
+    st.d_after = fld->d[st.pose];
+  }
   return st;
 }
 

@@ -20,7 +20,8 @@
 //            hold_pull; refuted when the open hand collides before the pose
 //            (it does not fit: corners, inner edges), a finger closes on
 //            another body or on nothing (no opposed surfaces), or the body
-//            slips out.
+//            slips out. Hold (= G-Prismatic ∧ Fixed) also needs the body to
+//            resist: one that follows the pull below hold_pull refutes Hold.
 //   lift     grasp, raise lift_height along world up. Confirmed when the body
 //            rises ≥ lift_height/2 with the wrist force below payload·g.
 //   pull     grasp, pull back pull_distance along −z. Confirmed when the body
