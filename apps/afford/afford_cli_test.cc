@@ -343,7 +343,7 @@ TEST(Cli, SimValidateRecordsOutcomesAndRejectsBadInput) {
 
 TEST(Cli, HelpOnEveryCommand) {
   for (const char* c : {"evaluate", "detect", "eval segmentation", "eval synthetic", "memory", "validate-next",
-                        "bench perception", "bench hierarchy"}) {
+                        "bench perception", "bench hierarchy", "sim validate"}) {
     const CmdResult r = Afford(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c << ": " << r.err;
     EXPECT_NE(r.out.find("usage"), std::string::npos) << c;
