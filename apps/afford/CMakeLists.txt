@@ -12,10 +12,11 @@ add_executable(afford
   cmd_eval_table42.cc
   cmd_eval_ceilings.cc
   cmd_sim_capture.cc
+  cmd_sim_validate.cc
 )
 target_link_libraries(afford PRIVATE afford::io afford::hierarchy afford::perception
                       afford::fusion afford::memory afford::selection afford::evaluation)
-target_link_libraries(afford PRIVATE afford::sim)
+target_link_libraries(afford PRIVATE afford::sim afford::selection_scene afford::sim_validate)
 target_include_directories(afford PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 afford_add_test(afford_cli_test SOURCES afford_cli_test.cc DEPS afford::io afford::hierarchy)

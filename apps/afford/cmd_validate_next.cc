@@ -15,20 +15,21 @@
 namespace afford::cmd {
 
 int ValidateNext(int argc, char** argv) {
-  std::string db, affordance, strategy = "paper";
+  std::string db, affordance, strategy = "boundary";
   long scene = 0, primitive = 0, seed = 1, threads = 0;
   double top_fraction = 0.25;
   cli::Parser p("afford validate-next",
                 "Rebuilds the fused belief of a scene from the memory and chooses the next pose at\n"
-                "which to validate an affordance (thesis eq. 7.7 / Algorithm 3 with --strategy paper:\n"
-                "C = u + b*d, uniform among the top 25%). Prints the chosen pose (primitive, position,\n"
+                "which to validate an affordance (default --strategy boundary: the most uncertain pose\n"
+                "near the decision boundary, kernel-aware; --strategy paper is thesis eq. 7.7 /\n"
+                "Algorithm 3: C = u + b*d, uniform among the top 25%). Prints the chosen pose (primitive, position,\n"
                 "rotation), its belief (b, d, u) and the strategy's score and reason, and the command\n"
                 "that records the outcome. Poses already validated for this affordance are skipped.");
   p.Option("--db", "FILE", "memory database", &db, true);
   p.Integer("--scene", "ID", "scene id (see afford memory list)", &scene);
   p.Option("--affordance", "NAME", "pose-level affordance, e.g. G-Prismatic, Hold, Push", &affordance, true);
   p.Integer("--primitive", "ID", "only poses on this primitive (default: every primitive)", &primitive);
-  p.Option("--strategy", "NAME", "paper (default), boundary or spread", &strategy);
+  p.Option("--strategy", "NAME", "boundary (default), paper or spread", &strategy);
   p.Integer("--seed", "S", "seed of the strategy's random choice (default 1)", &seed);
   p.Number("--top-fraction", "F", "paper: fraction of the ranking drawn from (default 0.25)", &top_fraction);
   p.Integer("--threads", "N", "worker threads for the rebuild, 0 = all cores (default 0)", &threads);

@@ -15,5 +15,6 @@ int BenchHierarchy(int argc, char** argv);    // afford bench hierarchy (cmd_ben
 int EvalTable42(int argc, char** argv);       // afford eval table42    (cmd_eval_table42.cc)
 int EvalCeilings(int argc, char** argv);      // afford eval ceilings   (cmd_eval_ceilings.cc)
 int SimCapture(int argc, char** argv);        // afford sim capture     (cmd_sim_capture.cc)
+int SimValidate(int argc, char** argv);       // afford sim validate    (cmd_sim_validate.cc)
 
 }  // namespace afford::cmd

@@ -37,6 +37,8 @@ constexpr Command kCommands[] = {
      "the highest belief each affordance can reach, per composition"},
     {"sim", "capture", afford::cmd::SimCapture,
      "simulated depth frames of an MJCF world, labelled"},
+    {"sim", "validate", afford::cmd::SimValidate,
+     "run validation actions in a simulated world into the memory"},
 };
 
 void PrintHelp() {
