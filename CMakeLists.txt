@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(afford VERSION 0.1.0 LANGUAGES CXX)
+project(afford VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,7 +28,9 @@ endif()
 # Eigen's "malloc is already aligned" path) our copy is Eigen's hand-made
 # allocator and PCL's free aborts ("double free or corruption"). 16-byte
 # alignment is what glibc's (and ASan's) malloc guarantees on x86-64.
-add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+# The definitions are afford::core's PUBLIC compile definitions
+# (src/core/CMakeLists.txt), so they reach every target linking afford,
+# here and in projects using the installed package.
 if(AFFORD_SANITIZE)
   add_compile_options(-fsanitize=${AFFORD_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${AFFORD_SANITIZE})
@@ -39,10 +41,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 
-# Paths the programs and tests use to find shipped data (robots, hierarchy, scenes)
-# and the shared real-sensor data next to the checkout (../shared/data).
-set(AFFORD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
-get_filename_component(AFFORD_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+# Shipped data (robots, hierarchy, presets, scenes) is found at run time by
+# afford::DataDir() (include/afford/core/data_dir.h). Tests find the real-sensor
+# datasets in $AFFORD_DATASETS, by default ../shared/data beside the checkout;
+# those that need a missing one skip (scripts/get-data fetches them).
+get_filename_component(AFFORD_DATASETS_DEFAULT "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
 include(cmake/AffordTargets.cmake)
 
@@ -72,3 +75,6 @@ add_subdirectory(src/perception)
 add_subdirectory(src/sim)
 add_subdirectory(apps/afford)
 add_subdirectory(examples)
+
+# cmake --install: binary, headers, libraries, data, CMake package afford::afford.
+include(cmake/AffordInstall.cmake)

@@ -20,8 +20,10 @@ build: configure
 demo: build
 	@scripts/demo $(AFFORD)
 
+# Skipped tests (a dataset of $AFFORD_DATASETS missing) are listed by ctest; their reasons follow.
 test: build
-	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
+	@cd $(BUILD_DIR) && { ctest --output-on-failure -j $(JOBS) --timeout 900; status=$$?; \
+	  grep -h '^needs dataset' Testing/Temporary/LastTest.log | sort -u | sed 's/^/skipped: /'; exit $$status; }
 
 bench: build
 	@scripts/bench $(BUILD_DIR)

@@ -3,6 +3,7 @@
 // behaviour on good and bad input.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -21,13 +22,19 @@ namespace {
 
 const std::string kDemo = std::string(AFFORD_DATA_DIR) + "/scenes/demo_scene.json";
 
+// A path in the temporary folder, per process: ctest runs the cases of this
+// file as separate processes, side by side.
+std::string Tmp(const std::string& name) {
+  return ::testing::TempDir() + "afford_cli_" + std::to_string(::getpid()) + "_" + name;
+}
+
 struct CmdResult {
   int code;
   std::string out, err;
 };
 
 CmdResult Afford(const std::string& args) {
-  const std::string errfile = ::testing::TempDir() + "afford_cli_stderr.txt";
+  const std::string errfile = Tmp("afford_cli_stderr.txt");
   const std::string cmd = std::string(AFFORD_BIN) + " " + args + " 2>" + errfile;
   CmdResult r{};
   FILE* p = popen(cmd.c_str(), "r");
@@ -41,7 +48,7 @@ CmdResult Afford(const std::string& args) {
 }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = Tmp(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -170,7 +177,7 @@ TEST_F(Demo, BodyScalingOfTheThickBar) {
 
 // --------------------------------------------------------- command line
 TEST(Cli, EvaluateWritesTheSummaryContract) {
-  const std::string out = ::testing::TempDir() + "afford_eval_out";
+  const std::string out = Tmp("afford_eval_out");
   std::filesystem::remove_all(out);
   const CmdResult r = Afford("evaluate --primitives " + kDemo + " --robot human --out " + out + " --fields");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -254,7 +261,7 @@ TEST(Cli, BadInputGivesOneLineErrors) {
 // validation, reject bad input without changing the database, export/import,
 // rebuild, and choose the next pose to validate.
 TEST(Cli, MemoryAndValidateNextFlow) {
-  const std::string dir = ::testing::TempDir() + "afford_memory_cli/";
+  const std::string dir = Tmp("afford_memory_cli/");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string db = dir + "m.db", db2 = dir + "m2.db";

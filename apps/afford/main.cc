@@ -3,6 +3,8 @@
 #include <cstring>
 #include <string>
 
+#include "afford/core/data_dir.h"
+#include "afford/core/version.h"
 #include "commands.h"
 
 namespace {
@@ -34,7 +36,8 @@ constexpr Command kCommands[] = {
 };
 
 void PrintHelp() {
-  std::puts("usage: afford COMMAND [ARGS...]   (afford COMMAND --help for details)\n");
+  std::puts("usage: afford COMMAND [ARGS...]   (afford COMMAND --help for details)");
+  std::puts("       afford --version          (version and the data directory in use)\n");
   std::puts("afford computes, for every surface and object in a scene, where a humanoid's");
   std::puts("hands or feet can support, lean, hold, lift, push, pull or turn.\n");
   std::puts("commands:");
@@ -52,6 +55,10 @@ int main(int argc, char** argv) {
       !std::strcmp(argv[1], "help")) {
     PrintHelp();
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("afford %s\ndata: %s\n", afford::Version(), afford::DataDir().c_str());
+    return 0;
   }
   const std::string name = argv[1];
   bool family = false;

@@ -1,4 +1,13 @@
-add_library(afford_core INTERFACE)
-add_library(afford::core ALIAS afford_core)
-target_include_directories(afford_core INTERFACE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-target_compile_features(afford_core INTERFACE cxx_std_20)
+# The core layer every stage uses: Result/Status, the data directory, the version.
+afford_add_library(core SOURCES data_dir.cc version.cc)
+target_compile_features(afford_core PUBLIC cxx_std_20)
+# Eigen's heap allocator must match Debian's PCL build in every translation
+# unit, afford's and its users' (top-level CMakeLists.txt, DECISIONS 13): the
+# definitions travel through afford::core's interface to everything linking afford.
+target_compile_definitions(afford_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+target_compile_definitions(afford_core PRIVATE
+  AFFORD_VERSION="${PROJECT_VERSION}"
+  AFFORD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  AFFORD_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/afford")
+
+afford_add_test(core_test SOURCES core_test.cc DEPS afford::core)

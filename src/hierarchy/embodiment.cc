@@ -38,11 +38,6 @@ Status Embodiment::Validate() const {
 
 std::vector<std::string> BuiltinRobots() { return {"human", "armar3", "armar4", "walkman"}; }
 
-std::string DataDir() {
-  if (const char* env = std::getenv("AFFORD_DATA_DIR"); env && *env) return env;
-  return AFFORD_DATA_DIR;
-}
-
 namespace {
 Result<Embodiment> ParseEmbodimentImpl(std::string_view text, std::string_view src) {
   nlohmann::json j;

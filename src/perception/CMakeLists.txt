@@ -6,8 +6,10 @@
 if(NOT TARGET MPI::MPI_C)
   add_library(MPI::MPI_C INTERFACE IMPORTED)
 endif()
-find_package(PCL 1.10 REQUIRED COMPONENTS common io filters features search kdtree octree
-             sample_consensus segmentation registration surface)
+set(AFFORD_PCL_COMPONENTS common io filters features search kdtree octree
+    sample_consensus segmentation registration surface)
+set(AFFORD_PCL_COMPONENTS "${AFFORD_PCL_COMPONENTS}" PARENT_SCOPE)  # for affordConfig.cmake
+find_package(PCL 1.10 REQUIRED COMPONENTS ${AFFORD_PCL_COMPONENTS})
 
 afford_add_library(perception
   SOURCES

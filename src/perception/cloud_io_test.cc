@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/test_datasets.h"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -17,7 +19,7 @@ namespace afford::perception {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kShared = AFFORD_SHARED_DATA_DIR;
+const std::string kShared = datasets::DatasetsDir();
 
 std::string TempDir() {
   const fs::path d = fs::temp_directory_path() / ("afford_cloud_io_test_" + std::to_string(::getpid()));
@@ -47,6 +49,8 @@ Cloud SmallCloud() {
 }
 
 TEST(CloudIoTest, LoadsEverySharedScan) {
+  AFFORD_REQUIRE_DATASET("mosd");
+  AFFORD_REQUIRE_DATASET("pcl");
   int n = 0;
   for (const char* sub : {"mosd", "pcl"}) {
     for (const auto& e : fs::directory_iterator(kShared + "/" + sub)) {
@@ -70,6 +74,7 @@ TEST(CloudIoTest, LoadsEverySharedScan) {
 }
 
 TEST(CloudIoTest, ViewpointIsAppliedAsSensorToWorld) {
+  AFFORD_REQUIRE_DATASET("pcl");
   // office1 has VIEWPOINT 0 0 0 0 1 0 0: 180° about x, so y and z flip sign.
   auto c = LoadCloud(kShared + "/pcl/office1.pcd");
   ASSERT_TRUE(c.ok()) << c.message();

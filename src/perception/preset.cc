@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "afford/core/data_dir.h"
+
 namespace afford::perception {
 namespace {
 
@@ -177,8 +179,7 @@ Result<PipelineOptions> LoadPreset(const std::string& path) {
 Result<PipelineOptions> LoadPresetByName(const std::string& name) {
   namespace fs = std::filesystem;
   if (name.find('/') == std::string::npos && name.find(".json") == std::string::npos) {
-    const char* env = std::getenv("AFFORD_DATA_DIR");
-    const std::string dir = env && *env ? env : AFFORD_DATA_DIR;
+    const std::string dir = DataDir();
     const std::string path = dir + "/presets/" + name + ".json";
     if (fs::exists(path)) return LoadPreset(path);
     if (name == "default") return DefaultOptions();

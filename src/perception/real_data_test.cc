@@ -5,6 +5,8 @@
 // PCL scans give plausible tables (floors / table tops support, walls lean).
 #include <gtest/gtest.h>
 
+#include "core/test_datasets.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -23,7 +25,7 @@ namespace afford::perception {
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kShared = AFFORD_SHARED_DATA_DIR;
+const std::string kShared = datasets::DatasetsDir();
 
 // Measured with the default preset (docs/RESULTS.md (section 2)): mean WOv
 // 0.977, WOv over objects 0.890, primitive match 0.860 (49/57) on the 16 mOSD
@@ -76,6 +78,7 @@ Result<hierarchy::SceneEvaluation> Evaluate(Affordances& a, const Perception& p)
 }
 
 TEST(RealDataTest, MosdTablesSupportObjectsArePushableAndQualityFloorsHold) {
+  AFFORD_REQUIRE_DATASET("mosd");
   Affordances a = Affordances::Make();
   double wov = 0, wov_objects = 0;
   int matched = 0, objects = 0, files = 0;
@@ -149,6 +152,7 @@ TEST(RealDataTest, MosdTablesSupportObjectsArePushableAndQualityFloorsHold) {
 }
 
 TEST(RealDataTest, PclScansGivePlausibleTables) {
+  AFFORD_REQUIRE_DATASET("pcl");
   Affordances a = Affordances::Make();
   for (const auto& file : Files("pcl")) {
     SCOPED_TRACE(file);
@@ -196,6 +200,7 @@ TEST(RealDataTest, PclScansGivePlausibleTables) {
 // 70 % of the image, every 3rd pixel), the second displaced by a known pose
 // error (3 cm, 2° about the vertical); ICP must bring it back.
 TEST(RealDataTest, IcpRecoversAKnownPoseErrorOnARealScan) {
+  AFFORD_REQUIRE_DATASET("pcl");
   auto full = LoadCloud(kShared + "/pcl/office1.pcd");
   ASSERT_TRUE(full.ok()) << full.message();
   auto view = [&](int u0, int u1) {

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "afford/core/data_dir.h"
 #include "afford/core/result.h"
 
 namespace afford::hierarchy {
@@ -33,8 +34,8 @@ std::vector<std::string> BuiltinRobots();
 Result<Embodiment> LoadEmbodiment(std::string_view name_or_path);
 Result<Embodiment> ParseEmbodiment(std::string_view json_text, std::string_view source_name);
 
-// Directory with the shipped data (robots/, hierarchy/, scenes/). Uses
-// $AFFORD_DATA_DIR if set, else the source tree's data/ folder.
-std::string DataDir();
+// Directory with the shipped data (robots/, hierarchy/, scenes/): see
+// afford/core/data_dir.h for how it is found.
+using afford::DataDir;
 
 }  // namespace afford::hierarchy

@@ -1,7 +1,8 @@
 // hello_afford — the smallest complete use of the afford library:
 // one handrail, the default hierarchy, ARMAR-III, and where it can be held.
 //
-//   build/examples/hello_afford
+//   build/examples/hello_afford (in the build tree), or as its own project
+//   against an installed afford: examples/hello_afford/CMakeLists.txt
 #include <cstdio>
 
 #include "afford/geometry/primitive.h"
