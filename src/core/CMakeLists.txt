@@ -1,6 +1,9 @@
-# The core layer every stage uses: Result/Status, the data directory, the version.
-afford_add_library(core SOURCES data_dir.cc version.cc)
+# The core layer every stage uses: Result/Status, reading a file, the data
+# directory, thread counts, the always-on check, the version.
+afford_add_library(core SOURCES check.cc data_dir.cc file.cc threads.cc version.cc)
 target_compile_features(afford_core PUBLIC cxx_std_20)
+# ResolveThreads() defers to omp_get_max_threads() as the stages did.
+target_link_libraries(afford_core PRIVATE OpenMP::OpenMP_CXX)
 # Eigen's heap allocator must match Debian's PCL build in every translation
 # unit, afford's and its users' (top-level CMakeLists.txt, DECISIONS 13): the
 # definitions travel through afford::core's interface to everything linking afford.

@@ -1,5 +1,5 @@
-// Tests for the core layer: the data directory, the version, and the dataset
-// skip used by the integration tests.
+// Tests for the core layer: file reading, the data directory, thread counts,
+// the always-on check, and the dataset skip used by the integration tests.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +9,10 @@
 #include <string>
 #include <unistd.h>
 
+#include "afford/core/check.h"
 #include "afford/core/data_dir.h"
+#include "afford/core/file.h"
+#include "afford/core/threads.h"
 #include "afford/core/version.h"
 #include "core/test_datasets.h"
 
@@ -20,6 +23,26 @@ namespace fs = std::filesystem;
 
 std::string TempPath(const std::string& name) {
   return (fs::temp_directory_path() / ("afford_core_test_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+TEST(ReadFileTest, ReadsEveryByteIncludingNul) {
+  const std::string path = TempPath("bytes");
+  const std::string bytes("a\0b\r\nc", 6);
+  std::ofstream(path, std::ios::binary) << bytes;
+  auto r = ReadFile(path);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_EQ(*r, bytes);
+  fs::remove(path);
+}
+
+TEST(ReadFileTest, MissingFileGivesOneLineNamingIt) {
+  const std::string path = TempPath("missing");
+  auto r = ReadFile(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.message(), path + ": cannot open (No such file or directory)");
+  auto w = ReadFile(path, "robot file");
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.message(), path + ": cannot open robot file");
 }
 
 TEST(DataDirTest, EnvironmentOverridesAndBuildTreeUsesSourceData) {
@@ -36,6 +59,26 @@ TEST(DataDirTest, EnvironmentOverridesAndBuildTreeUsesSourceData) {
 TEST(VersionTest, IsMajorMinorPatch) {
   const std::string v = Version();
   EXPECT_EQ(std::count(v.begin(), v.end(), '.'), 2) << v;
+}
+
+TEST(ResolveThreadsTest, PositiveIsKeptZeroMeansAllCores) {
+  EXPECT_EQ(ResolveThreads(3), 3);
+  EXPECT_EQ(ResolveThreads(1), 1);
+  EXPECT_GE(ResolveThreads(0), 1);
+  EXPECT_EQ(ResolveThreads(-2), ResolveThreads(0));
+}
+
+TEST(CheckTest, PassingCheckDoesNothing) {
+  int evaluated = 0;
+  AFFORD_CHECK(++evaluated == 1);
+  AFFORD_CHECK_MSG(evaluated == 1, "evaluated once");
+  EXPECT_EQ(evaluated, 1);
+}
+
+TEST(CheckDeathTest, FailingCheckAbortsWithOneLine) {
+  const int k = 5, n = 3;
+  EXPECT_DEATH(AFFORD_CHECK(k < n), "afford: internal check failed: k < n \\(.*core_test.cc:[0-9]+\\)");
+  EXPECT_DEATH(AFFORD_CHECK_MSG(k < n, "index out of range"), "k < n .*: index out of range");
 }
 
 TEST(DatasetsTest, MissingDatasetNamesTheFolderAndTheFix) {

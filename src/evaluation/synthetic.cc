@@ -11,6 +11,7 @@
 #include <set>
 
 #include "afford/belief/belief.h"
+#include "afford/core/threads.h"
 
 namespace afford::evaluation::synthetic {
 
@@ -402,7 +403,7 @@ Result<Report> RunExperiment(const Options& opt) {
   std::atomic<int> done{0};
   std::atomic<std::size_t> total_conflicts{0};
   const double eta = static_cast<double>(opt.eta);
-  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  const int threads = ResolveThreads(opt.threads);
   std::string failure;
 
 #pragma omp parallel num_threads(threads)

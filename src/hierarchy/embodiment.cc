@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "afford/core/file.h"
+
 namespace afford::hierarchy {
 
 namespace {
@@ -95,11 +97,9 @@ Result<Embodiment> LoadEmbodiment(std::string_view name_or_path) {
     return Fail("unknown robot '", std::string(name_or_path), "' (expected ", names,
                 " or a path to a robot file)");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path, ": cannot open robot file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseEmbodiment(ss.str(), path);
+  auto text = ReadFile(path, "robot file");
+  if (!text) return text.error();
+  return ParseEmbodiment(*text, path);
 }
 
 }  // namespace afford::hierarchy

@@ -13,6 +13,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "afford/core/threads.h"
 #include "afford/geometry/properties.h"
 #include "hierarchy/value.h"
 
@@ -458,7 +459,7 @@ constexpr std::size_t kMinParallelPairs = 200000;   // pair stage
 
 int ThreadCount(int requested) {
   if (omp_in_parallel()) return 1;
-  return requested > 0 ? requested : omp_get_max_threads();
+  return ResolveThreads(requested);
 }
 
 }  // namespace

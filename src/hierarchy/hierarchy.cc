@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "afford/core/file.h"
 #include "afford/hierarchy/embodiment.h"
 #include "hierarchy/value.h"
 
@@ -347,11 +348,9 @@ Level ExpectedLevel(std::string_view layer, bool* ok) {
 
 // ------------------------------------------------------------------ loading
 Result<Hierarchy> Hierarchy::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path, ": cannot open hierarchy file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return Parse(ss.str(), path);
+  auto text = ReadFile(path, "hierarchy file");
+  if (!text) return text.error();
+  return Parse(*text, path);
 }
 
 Result<Hierarchy> Hierarchy::LoadDefault() { return Load(DataDir() + "/hierarchy/whole_body.json"); }

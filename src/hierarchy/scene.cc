@@ -5,6 +5,7 @@
 #include <chrono>
 #include <numeric>
 
+#include "afford/core/threads.h"
 #include "afford/hierarchy/engine.h"
 
 namespace afford::hierarchy {
@@ -27,7 +28,7 @@ Result<SceneEvaluation> EvaluateScene(const Hierarchy& h, const Embodiment& robo
   out.robot = robot.name;
   out.samplings.resize(P);
   out.results.resize(P);
-  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  const int threads = ResolveThreads(options.threads);
 
   // Sampling, in parallel over primitives (largest first for balance).
   auto t0 = Clock::now();

@@ -8,19 +8,14 @@
 #include <set>
 #include <sstream>
 
+#include "afford/core/file.h"
+
 namespace afford::io {
 
 using nlohmann::json;
 using geometry::Vec3;
 
-Result<std::string> ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path, ": cannot open (", std::strerror(errno), ")");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Fail(path, ": read error");
-  return ss.str();
-}
+Result<std::string> ReadTextFile(const std::string& path) { return ReadFile(path); }
 
 Status WriteTextFile(const std::string& path, std::string_view text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -15,11 +15,11 @@
 #include <map>
 #include <numeric>
 
+#include "afford/core/threads.h"
+
 namespace afford::perception::internal {
 
-int Threads(int requested) {
-  return requested > 0 ? requested : std::max(1, omp_get_max_threads());
-}
+int Threads(int requested) { return ResolveThreads(requested); }
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "afford/core/data_dir.h"
+#include "afford/core/file.h"
 
 namespace afford::perception {
 namespace {
@@ -169,11 +170,9 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
 }
 
 Result<PipelineOptions> LoadPreset(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path, ": cannot open preset file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParsePreset(ss.str(), path);
+  auto text = ReadFile(path, "preset file");
+  if (!text) return text.error();
+  return ParsePreset(*text, path);
 }
 
 Result<PipelineOptions> LoadPresetByName(const std::string& name) {

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <unordered_set>
 
+#include "afford/core/file.h"
+
 namespace afford::perception {
 
 Status RegistrationOptions::Validate() const {
@@ -24,13 +26,11 @@ Status RegistrationOptions::Validate() const {
 }
 
 Result<std::vector<PosedFile>> LoadPoseList(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path, ": cannot open pose list");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  auto text = ReadFile(path, "pose list");
+  if (!text) return text.error();
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str());
+    j = nlohmann::json::parse(*text);
   } catch (const std::exception& e) {
     return Fail(path, ": not valid JSON (", e.what(), ")");
   }
