@@ -10,10 +10,9 @@ function(afford_add_library NAME)
   add_library(afford_${NAME} STATIC ${ARG_SOURCES})
   add_library(afford::${NAME} ALIAS afford_${NAME})
   set_target_properties(afford_${NAME} PROPERTIES EXPORT_NAME ${NAME})
-  target_include_directories(afford_${NAME} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_include_directories(afford_${NAME}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)  # a stage's own source-only headers: "<stage>/x.h"
   target_link_libraries(afford_${NAME} PUBLIC ${ARG_DEPS})
   install(TARGETS afford_${NAME} EXPORT affordTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   set_property(GLOBAL APPEND PROPERTY AFFORD_LIBRARIES afford_${NAME})

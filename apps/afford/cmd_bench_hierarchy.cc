@@ -14,7 +14,7 @@
 #include "afford/hierarchy/engine.h"
 #include "cli.h"
 #include "commands.h"
-#include "hierarchy/bench_scenes.h"
+#include "afford/hierarchy/bench_scenes.h"
 
 namespace afford::cmd {
 

@@ -1,4 +1,4 @@
-#include "geometry/polygon.h"
+#include "afford/geometry/polygon.h"
 
 #include <algorithm>
 #include <cmath>
@@ -35,23 +35,23 @@ void RemoveDuplicates(std::vector<Vec2>* p, double tol) {
 namespace {
 double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-bool SegmentsIntersect(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
+bool SegmentsIntersect(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2, double tol) {
   const double d1 = Cross(q2 - q1, p1 - q1), d2 = Cross(q2 - q1, p2 - q1);
   const double d3 = Cross(p2 - p1, q1 - p1), d4 = Cross(p2 - p1, q2 - p1);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+  if (((d1 > tol && d2 < -tol) || (d1 < -tol && d2 > tol)) && ((d3 > tol && d4 < -tol) || (d3 < -tol && d4 > tol)))
     return true;
   return false;  // touching/collinear cases are tolerated
 }
 }  // namespace
 
-bool IsSimple(const std::vector<Vec2>& p) {
+bool IsSimple(const std::vector<Vec2>& p, double tol) {
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& a = p[i];
     const Vec2& b = p[(i + 1) % n];
     for (std::size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-      if (SegmentsIntersect(a, b, p[j], p[(j + 1) % n])) return false;
+      if (SegmentsIntersect(a, b, p[j], p[(j + 1) % n], tol)) return false;
     }
   }
   return true;

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "afford/geometry/properties.h"
-#include "geometry/polygon.h"
+#include "afford/geometry/polygon.h"
 
 namespace afford::geometry {
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <numbers>
 
-#include "geometry/grasp_volume.h"
-#include "geometry/polygon.h"
+#include "afford/geometry/grasp_volume.h"
+#include "afford/geometry/polygon.h"
 
 namespace afford::geometry {
 

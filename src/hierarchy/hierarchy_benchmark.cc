@@ -11,7 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include "afford/hierarchy/engine.h"
-#include "hierarchy/bench_scenes.h"
+#include "afford/hierarchy/bench_scenes.h"
 
 namespace afford {
 namespace {

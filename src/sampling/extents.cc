@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "afford/sampling/sampling.h"
-#include "geometry/grasp_volume.h"
-#include "geometry/polygon.h"
+#include "afford/geometry/grasp_volume.h"
+#include "afford/geometry/polygon.h"
 
 namespace afford::sampling {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "geometry/polygon.h"
+#include "afford/geometry/polygon.h"
 
 namespace afford::sampling {
 

@@ -1,4 +1,4 @@
-// bench_scenes.h (internal) — deterministic synthetic scenes for benchmarks:
+// afford/hierarchy/bench_scenes.h — deterministic synthetic scenes for benchmarks:
 // a staircase of rectangular treads and risers with handrails, sized to a
 // requested number of poses (thesis Table 4.2's large staircase has 3,281,200),
 // the 26 cm valve wheel and a 1 m × 0.5 m board of the bimanual experiments.

@@ -1,4 +1,4 @@
-// grasp_volume.h (internal) — the depth slices on which grasp volumes are
+// afford/geometry/grasp_volume.h (detail, namespace internal) — the depth slices on which grasp volumes are
 // evaluated, shared by the reference ExtentsAt() and the per-sampling fast
 // path in sampling/extents.cc so both compute the same numbers.
 #pragma once

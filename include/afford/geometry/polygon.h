@@ -1,5 +1,6 @@
-// polygon.h (internal) — 2-D polygon helpers shared by primitives, sampling
-// and the grasp-volume extents.
+// afford/geometry/polygon.h — 2-D polygon helpers (vertices as Eigen 2-vectors,
+// any unit) shared by the primitives, sampling and the grasp-volume extents.
+// (perception/primitives.cc still has its own hull; see DECISIONS 17.)
 #pragma once
 
 #include <Eigen/Core>
@@ -13,9 +14,15 @@ double SignedArea(const std::vector<Vec2>& p);  // > 0 for counter-clockwise
 double Perimeter(const std::vector<Vec2>& p);
 // Removes consecutive (and closing) duplicate vertices closer than tol.
 void RemoveDuplicates(std::vector<Vec2>* p, double tol);
-// True if no two non-adjacent edges intersect. O(n²).
-bool IsSimple(const std::vector<Vec2>& p);
-std::vector<Vec2> ConvexHull(std::vector<Vec2> pts);  // counter-clockwise
+// True if no two non-adjacent edges cross. Edges cross when the endpoints of
+// each lie strictly on both sides of the other, beyond `tol` in the cross
+// product |e × (v − e0)| (units²; 0: exact signs; touching and collinear
+// edges never cross). O(n²).
+bool IsSimple(const std::vector<Vec2>& p, double tol = 0);
+// Andrew's monotone chain, counter-clockwise, collinear points dropped.
+// Exact duplicate points are expected to be removed by the caller when fewer
+// than three distinct points may remain (they are returned as given).
+std::vector<Vec2> ConvexHull(std::vector<Vec2> pts);
 
 struct Rectangle {
   Vec2 center;          // in the polygon's coordinates
