@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "afford/core/data_dir.h"
+#include "afford/core/file.h"
+
 namespace afford::perception {
 namespace {
 
@@ -167,18 +170,15 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
 }
 
 Result<PipelineOptions> LoadPreset(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path, ": cannot open preset file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParsePreset(ss.str(), path);
+  auto text = ReadFile(path, "preset file");
+  if (!text) return text.error();
+  return ParsePreset(*text, path);
 }
 
 Result<PipelineOptions> LoadPresetByName(const std::string& name) {
   namespace fs = std::filesystem;
   if (name.find('/') == std::string::npos && name.find(".json") == std::string::npos) {
-    const char* env = std::getenv("AFFORD_DATA_DIR");
-    const std::string dir = env && *env ? env : AFFORD_DATA_DIR;
+    const std::string dir = DataDir();
     const std::string path = dir + "/presets/" + name + ".json";
     if (fs::exists(path)) return LoadPreset(path);
     if (name == "default") return DefaultOptions();
