@@ -308,5 +308,22 @@ TEST(Cli, HelpOnEveryCommand) {
   EXPECT_EQ(Afford("--help").code, 0);
 }
 
+// A normal run prints nothing on stderr but afford's own lines: PCL's console
+// and qhull stay silent (the PCL mug scan once gave qhull "QH6214" blocks,
+// the noise-free simulated frame "initial hull is narrow" warnings).
+TEST(Cli, DetectPrintsNothingFromPclOrQhull) {
+  std::vector<std::string> clouds = {std::string(AFFORD_DATA_DIR) + "/clouds/table_scene_mug_stereo_textured.pcd",
+                                     std::string(AFFORD_DATA_DIR) + "/clouds/mosd_learn33.pcd"};
+  const std::string sim = std::string(AFFORD_SHARED_DATA_DIR) + "/sim/floor-objects.pcd";
+  if (std::filesystem::exists(sim)) clouds.push_back(sim);
+  for (const auto& c : clouds) {
+    const CmdResult r = Afford("detect " + c + " --robot armar3");
+    EXPECT_EQ(r.code, 0) << c << ": " << r.err;
+    EXPECT_EQ(r.err, "") << c;
+    EXPECT_NE(r.out.find("primitives"), std::string::npos) << c;
+  }
+  EXPECT_EQ(Afford("detect " + clouds[0] + " --robot armar3 --verbose").code, 0);
+}
+
 }  // namespace
 }  // namespace afford

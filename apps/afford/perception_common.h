@@ -28,7 +28,7 @@ inline const std::vector<std::string>& ThesisAffordances() {
 struct PerceptionArgs {
   std::string preset = "default";
   std::string segmentation, primitives, up, pose, poses;
-  bool icp = false;
+  bool icp = false, verbose = false;
   long threads = -1;
 
   void Register(cli::Parser& p, bool inputs) {
@@ -37,6 +37,7 @@ struct PerceptionArgs {
     p.Option("--segmentation", "M", "override the preset: organized, lccp, region, euclidean, none", &segmentation);
     p.Option("--primitives-method", "M", "override the preset: fit (fast) or ransac (thesis Algorithm 1)", &primitives);
     p.Option("--up", "auto|X,Y,Z", "world up vector (default auto: from the largest near-horizontal plane)", &up);
+    p.Flag("--verbose", "show PCL's (and qhull's) diagnostics on stderr", &verbose);
     if (inputs) {
       p.Option("--pose", "T", "sensor-to-world pose 'tx ty tz qw qx qy qz' (or 16 numbers) for every cloud", &pose);
       p.Option("--poses", "FILE", "JSON list of clouds with poses (afford.poses/1), registered into one scene", &poses);
@@ -45,6 +46,7 @@ struct PerceptionArgs {
   }
 
   Result<perception::PipelineOptions> Resolve() const {
+    perception::SetLibraryDiagnostics(verbose);
     auto o = perception::LoadPresetByName(preset);
     if (!o) return o.error();
     if (!segmentation.empty()) {

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <pcl/console/print.h>
+
 #include "organized.h"
 #include "pcl_console.h"
 #include "visibility.h"
@@ -16,6 +18,11 @@ double Ms(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::ti
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 }  // namespace
+
+void SetLibraryDiagnostics(bool verbose) {
+  internal::QuietPcl();  // its one-time setup must not undo what is set here
+  pcl::console::setVerbosityLevel(verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
+}
 
 Status PipelineOptions::Validate() const {
   if (Status s = preprocess.Validate(); !s) return s;

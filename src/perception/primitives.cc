@@ -140,6 +140,21 @@ std::vector<Vec2> SimplifyRing(const std::vector<Vec2>& ring, double tol) {
   return out;
 }
 
+// Standard deviation of 2-D points (x, y) along their minor principal axis.
+double MinorSpread(const pcl::PointCloud<pcl::PointXYZ>& pc) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& q : pc) mean += Eigen::Vector2d(q.x, q.y);
+  mean /= static_cast<double>(pc.size());
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (const auto& q : pc) {
+    const Eigen::Vector2d v = Eigen::Vector2d(q.x, q.y) - mean;
+    C.noalias() += v * v.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es;
+  es.computeDirect(C / static_cast<double>(pc.size()), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues()[0]));
+}
+
 }  // namespace
 
 std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
@@ -184,6 +199,10 @@ std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
         for (int dx = -1; dx <= 1 && !keep; ++dx) keep = !occupied(x + dx, y + dy);
       if (keep) pc->push_back(pcl::PointXYZ(static_cast<float>(pts[f].x()), static_cast<float>(pts[f].y()), 0.f));
     }
+  // qhull (which PCL lets write to stderr) is never given degenerate input:
+  // fewer than 8 points, or a strip under about two cells wide (a noise-free
+  // row of points is exactly collinear); its convex hull is the boundary.
+  if (pc->size() < 8 || MinorSpread(*pc) < 0.5 * cell) return convex;
   pcl::ConcaveHull<pcl::PointXYZ> ch;
   ch.setInputCloud(pc);
   ch.setAlpha(alpha);

@@ -61,4 +61,10 @@ struct Perception {
 Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& options,
                             std::string* note = nullptr);
 
+// Diagnostics of the libraries underneath (process-wide). Off (the default):
+// PCL's console prints nothing, and qhull is never handed input it would
+// complain about (see ConcaveHull2D). On (`--verbose`): PCL's warnings and
+// errors reach stderr.
+void SetLibraryDiagnostics(bool verbose);
+
 }  // namespace afford::perception
