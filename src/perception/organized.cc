@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <Eigen/Eigenvalues>
 #include <deque>
 #include <limits>
 #include <map>
@@ -97,6 +98,39 @@ void GridNormals(const PreprocessOptions& o, Frame* f) {
       }
     }
   }
+}
+
+float GridNoise(const Frame& f) {
+  const int gw = f.grid_width, gh = f.grid_height;
+  std::vector<float> rms;
+  rms.reserve(static_cast<std::size_t>(gw / 4 + 1) * (gh / 4 + 1));
+  std::vector<Eigen::Vector3d> win;
+  for (int r = 2; r + 2 < gh; r += 4)
+    for (int c = 2; c + 2 < gw; c += 4) {
+      const int id = f.grid[static_cast<std::size_t>(r) * gw + c];
+      if (id < 0) continue;
+      const double range = (f.points[id] - f.sensor_origin).norm();
+      win.clear();
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int dr = -2; dr <= 2; ++dr)
+        for (int dc = -2; dc <= 2; ++dc) {
+          const int j = f.grid[static_cast<std::size_t>(r + dr) * gw + c + dc];
+          if (j < 0 || std::abs((f.points[j] - f.sensor_origin).norm() - range) > 0.05 * range) continue;
+          win.push_back((f.points[j] - f.points[id]).cast<double>());
+          mean += win.back();
+        }
+      if (win.size() < 12) continue;
+      mean /= static_cast<double>(win.size());
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+      for (const auto& v : win) C.noalias() += (v - mean) * (v - mean).transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+      es.computeDirect(C / static_cast<double>(win.size()), Eigen::EigenvaluesOnly);
+      rms.push_back(static_cast<float>(std::sqrt(std::max(0.0, es.eigenvalues()[0])) /
+                                       std::max(1.0, range * range)));
+    }
+  if (rms.empty()) return -1;
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  return rms[rms.size() / 2];
 }
 
 namespace {
@@ -255,9 +289,18 @@ Segmentation OrganizedSegment(const Frame& f, const SegmentationOptions& o) {
     return (f.points[a] - f.points[b]).squaredNorm() < (dist_k * rng) * (dist_k * rng);
   };
   auto has_normal = [&](int a) { return std::isfinite(f.normals[a].x()); };
+  // Depth step: the chord a→b leaves the plane of the mean normal by more than
+  // the tolerance (on a circle or sphere the chord is exactly ⟂ to the mean
+  // normal, so curvature does not count; a step between parallel planes does).
+  const float step = static_cast<float>(std::min<double>(o.step_tolerance, f.max_tolerance));
+  auto level = [&](int a, int b) {
+    const Eigen::Vector3f d = f.points[b] - f.points[a];
+    const float r2 = std::max(1.f, (f.points[a] - eye).squaredNorm());
+    return std::abs((f.normals[a] + f.normals[b]).normalized().dot(d)) < step * r2;
+  };
   auto smooth = [&](int a, int b) {
     return has_normal(a) && has_normal(b) && f.normals[a].dot(f.normals[b]) > cos_angle &&
-           near(a, b);
+           near(a, b) && level(a, b);
   };
 
   // 1. Smooth patches: connected components of the "smooth" relation (grid 4-neighbourhood).

@@ -11,6 +11,11 @@ namespace afford::perception::internal {
 // for every processed point of a grid frame. Fills frame->normals.
 void GridNormals(const PreprocessOptions& o, Frame* frame);
 
+// Depth noise at 1 m (Frame::noise): median over windows of 5×5 cells (every
+// 4th cell) of the plane-fit RMS / max(1, range²); windows with fewer than 12
+// points within 5 % of the centre's range are skipped. −1 if no window counts.
+float GridNoise(const Frame& frame);
+
 // The "organized" segmentation (see segmentation.h).
 Segmentation OrganizedSegment(const Frame& frame, const SegmentationOptions& o);
 

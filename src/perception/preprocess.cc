@@ -6,6 +6,7 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -38,6 +39,8 @@ Status PreprocessOptions::Validate() const {
     return Fail("preprocess.normal_window: expected 1..32, got ", normal_window);
   if (knn < 3) return Fail("preprocess.knn: expected >= 3, got ", knn);
   if (!(max_depth_change > 0)) return Fail("preprocess.max_depth_change: expected > 0");
+  if (!(noise_factor >= 0) || !std::isfinite(noise_factor)) return Fail("preprocess.noise_factor: expected >= 0");
+  if (!(min_tolerance > 0) || !std::isfinite(min_tolerance)) return Fail("preprocess.min_tolerance: expected > 0 (m)");
   if (crop && crop->isEmpty()) return Fail("preprocess.crop: empty box (min > max)");
   return {};
 }
@@ -162,6 +165,9 @@ Result<Frame> Preprocess(const Cloud& cloud, const PreprocessOptions& o) {
     return Fail("preprocess.normals: integral images need an organized cloud without voxel grid");
   if (integral) internal::GridNormals(o, &f);
   else KnnNormals(o, &f);
+  if (f.on_grid()) f.noise = internal::GridNoise(f);
+  if (f.noise >= 0)
+    f.max_tolerance = static_cast<float>(std::max(o.min_tolerance, o.noise_factor * f.noise));
   return f;
 }
 

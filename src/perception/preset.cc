@@ -103,6 +103,8 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Int("normal_window", &p.normal_window);
         r.Int("knn", &p.knn);
         r.Num("max_depth_change", &p.max_depth_change);
+        r.Num("noise_factor", &p.noise_factor);
+        r.Num("min_tolerance", &p.min_tolerance);
         if (!r.err && r.Has("crop")) {
           const auto& c = (*it)["crop"];
           if (c.is_null()) p.crop.reset();
@@ -123,6 +125,7 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Num("neighbor_angle", &s.neighbor_angle);
         r.Int("min_patch_cells", &s.min_patch_cells);
         r.Num("convex_tolerance", &s.convex_tolerance);
+        r.Num("step_tolerance", &s.step_tolerance);
         r.Num("voxel_resolution", &s.voxel_resolution);
         r.Num("seed_resolution", &s.seed_resolution);
         r.Num("color_importance", &s.color_importance);
@@ -152,6 +155,7 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Bool("fit_cylinders", &p.fit_cylinders);
         r.Bool("fit_spheres", &p.fit_spheres);
         r.Num("assign_distance", &p.assign_distance);
+        r.Num("curved_segment_share", &p.curved_segment_share);
         r.Bool("concave_boundary", &p.concave_boundary);
         r.Num("hull_alpha", &p.hull_alpha);
         r.Uns("seed", &p.seed);
@@ -199,7 +203,8 @@ std::string PresetToJson(const PipelineOptions& o) {
   const auto& p = o.preprocess;
   j["preprocess"] = {{"voxel_leaf", p.voxel_leaf}, {"grid_step", p.grid_step},
                      {"normals", std::string(ToString(p.normals))}, {"normal_window", p.normal_window},
-                     {"knn", p.knn}, {"max_depth_change", p.max_depth_change}};
+                     {"knn", p.knn}, {"max_depth_change", p.max_depth_change},
+                     {"noise_factor", p.noise_factor}, {"min_tolerance", p.min_tolerance}};
   if (p.crop) {
     const auto& lo = p.crop->min();
     const auto& hi = p.crop->max();
@@ -209,6 +214,7 @@ std::string PresetToJson(const PipelineOptions& o) {
   j["segmentation"] = {{"method", std::string(ToString(s.method))},
                        {"neighbor_distance", s.neighbor_distance}, {"neighbor_angle", s.neighbor_angle},
                        {"min_patch_cells", s.min_patch_cells}, {"convex_tolerance", s.convex_tolerance},
+                       {"step_tolerance", s.step_tolerance},
                        {"voxel_resolution", s.voxel_resolution}, {"seed_resolution", s.seed_resolution},
                        {"color_importance", s.color_importance}, {"spatial_importance", s.spatial_importance},
                        {"normal_importance", s.normal_importance},
@@ -224,7 +230,7 @@ std::string PresetToJson(const PipelineOptions& o) {
                      {"plane_preference", q.plane_preference}, {"min_radius", q.min_radius},
                      {"max_radius", q.max_radius}, {"max_cylinder_length", q.max_cylinder_length},
                      {"fit_cylinders", q.fit_cylinders}, {"fit_spheres", q.fit_spheres},
-                     {"assign_distance", q.assign_distance}, {"concave_boundary", q.concave_boundary},
+                     {"assign_distance", q.assign_distance}, {"curved_segment_share", q.curved_segment_share}, {"concave_boundary", q.concave_boundary},
                      {"hull_alpha", q.hull_alpha}, {"seed", q.seed}};
   return j.dump(2) + "\n";
 }

@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -45,6 +46,7 @@ Status PrimitiveOptions::Validate() const {
   if (!(plane_preference >= 1)) return Fail("primitives.plane_preference: expected >= 1");
   if (!(hull_alpha > 0) || !std::isfinite(hull_alpha)) return Fail("primitives.hull_alpha: expected > 0 (m)");
   if (!pos(min_radius) || max_radius <= min_radius) return Fail("primitives.min_radius/max_radius: expected 0 < min < max");
+  if (!(curved_segment_share > 0 && curved_segment_share <= 1)) return Fail("primitives.curved_segment_share: expected (0, 1]");
   if (!pos(max_cylinder_length)) return Fail("primitives.max_cylinder_length: expected > 0");
   return {};
 }
@@ -262,9 +264,10 @@ struct Context {
   const Frame& f;
   const PrimitiveOptions& o;
   Vec3 eye;
+  double tol1 = std::min<double>(o.distance_threshold, f.max_tolerance);  // m at 1 m
   double Tol(int i) const {
-    const double z = (f.points[i].cast<double>() - eye).norm();
-    return o.distance_threshold * std::max(1.0, z * z);
+    const double z2 = (f.points[i].cast<double>() - eye).squaredNorm();
+    return tol1 * std::max(1.0, z2);
   }
 };
 
@@ -434,6 +437,8 @@ bool ToPrimitive(const Context& cx, const Fitted& ft, const Vec3& up, geometry::
   return true;
 }
 
+void ConsiderCurved(const Context& cx, const std::vector<int>& idx, Fitted* best);
+
 // Best of plane / cylinder / sphere on `idx` (LS fits, one refit on inliers).
 Fitted BestLsModel(const Context& cx, const std::vector<int>& idx) {
   Fitted best;
@@ -449,6 +454,15 @@ Fitted BestLsModel(const Context& cx, const std::vector<int>& idx) {
   }
   const double explained = static_cast<double>(best.inliers.size()) / std::max<std::size_t>(1, idx.size());
   if (explained > 0.95) return best;  // clearly planar: skip the curved models
+  ConsiderCurved(cx, idx, &best);
+  return best;
+}
+
+// Cylinder and sphere (LS fits) on `idx`; one replaces *best when it
+// has plane_preference × more inliers than a plane *best (or more than a
+// curved one).
+void ConsiderCurved(const Context& cx, const std::vector<int>& idx, Fitted* best_out) {
+  Fitted& best = *best_out;
   auto consider = [&](bool ok, const Model& cand) {
     if (!ok) return;
     std::vector<int> cin;
@@ -461,9 +475,12 @@ Fitted BestLsModel(const Context& cx, const std::vector<int>& idx) {
       best.rms = crms;
     }
   };
-  if (cx.o.fit_cylinders) { Model c; consider(FitCylinder(cx, idx, &c), c); }
-  if (cx.o.fit_spheres) { Model s; consider(FitSphere(cx, idx, &s), s); }
-  return best;
+  for (const auto t : {geometry::PrimitiveType::kCylinder, geometry::PrimitiveType::kSphere}) {
+    const bool cyl = t == geometry::PrimitiveType::kCylinder;
+    if (!(cyl ? cx.o.fit_cylinders : cx.o.fit_spheres)) continue;
+    Model m;
+    consider(cyl ? FitCylinder(cx, idx, &m) : FitSphere(cx, idx, &m), m);
+  }
 }
 
 // Seeded RANSAC plane on idx (own implementation for the fast path).
@@ -725,6 +742,41 @@ std::vector<Fitted> Algorithm1(const Context& cx, std::vector<int> O, int segmen
   return out;
 }
 
+// A curved surface whose normals turn faster than the patch threshold (a thin
+// pipe, seen along its length) splits into several patches, each well fitted
+// by a plane; the convex merge joins them into one segment. Per segment of ≥ 2
+// patches, a cylinder or sphere fitted to the whole segment replaces the
+// patches' primitives when it explains curved_segment_share of the segment's
+// points and no fewer than they did together.
+void CurvedSegments(const Context& cx, const Segmentation& seg, const std::vector<std::vector<int>>& members,
+                    const Vec3& up, std::vector<std::vector<geometry::Primitive>>* prims,
+                    std::vector<std::vector<std::vector<int>>>* extra) {
+  std::map<int, std::vector<int>> groups_of;  // segment -> patches
+  for (std::size_t g = 0; g < members.size(); ++g)
+    if (!members[g].empty() && seg.segment[members[g][0]] >= 0) groups_of[seg.segment[members[g][0]]].push_back(g);
+  for (const auto& [segment, groups] : groups_of) {
+    if (groups.size() < 2) continue;
+    std::vector<int> idx;
+    std::size_t explained = 0;
+    for (int g : groups) {
+      idx.insert(idx.end(), members[g].begin(), members[g].end());
+      for (const auto& p : (*prims)[g]) explained += p.inliers.size();
+    }
+    std::sort(idx.begin(), idx.end());
+    Fitted curved;
+    ConsiderCurved(cx, idx, &curved);
+    if (curved.inliers.size() < static_cast<std::size_t>(cx.o.min_inliers) || curved.inliers.size() < explained ||
+        static_cast<double>(curved.inliers.size()) < cx.o.curved_segment_share * static_cast<double>(idx.size()))
+      continue;
+    curved.segment = segment;
+    geometry::Primitive p;
+    if (!ToPrimitive(cx, curved, up, &p)) continue;
+    for (int g : groups) { (*prims)[g].clear(); (*extra)[g].clear(); }
+    (*prims)[groups[0]].push_back(std::move(p));
+    (*extra)[groups[0]].emplace_back();
+  }
+}
+
 }  // namespace
 
 Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& seg,
@@ -781,6 +833,7 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
       }
     }
   }
+  if (use_patch) CurvedSegments(cx, seg, members, up, &prims, &extra);
   PrimitiveSet out;
   out.label.assign(frame.points.size(), -1);
   for (std::size_t g = 0; g < prims.size(); ++g)

@@ -230,5 +230,41 @@ TEST(RealDataTest, IcpRecoversAKnownPoseErrorOnARealScan) {
   EXPECT_LT(angle, 0.5);
 }
 
+// The noise-free simulated frame (../shared/data/sim, README there): the
+// measured noise is ~0, so the fit tolerance drops from Kinect's 1 cm to
+// 2 mm (at 1 m) and the 12 cm ball is a sphere of its true size (at 1 cm
+// tolerance·range² it was a plane, and the box a 24 cm sphere); the box's
+// 30 × 40 cm side face has its true extents. (The 5 cm pipe is not yet found
+// as a cylinder: docs/RESULTS.md, "Perception that generalises".)
+TEST(RealDataTest, NoiseFreeSimulatedFrameGivesTrueSizes) {
+  const std::string file = kShared + "/sim/floor-objects.pcd";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " missing";
+  auto cloud = LoadCloud(file);
+  ASSERT_TRUE(cloud.ok()) << cloud.message();
+  auto p = Perceive(*cloud, DefaultOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  int spheres = 0;
+  bool side_face = false;
+  for (const auto& q : p->primitives) {
+    if (const auto* s = q.sphere()) {
+      ++spheres;
+      EXPECT_NEAR(s->radius, 0.12, 0.01);
+      EXPECT_LT((s->center - Eigen::Vector3d(1.9, 0.5, 0.12)).norm(), 0.01);
+    }
+    const auto* pl = q.plane();
+    if (!pl || std::abs(pl->normal.z()) > 0.1 || q.inliers.size() > 5000) continue;
+    // A vertical face of the box (not the wall): horizontal and vertical extent of its polygon.
+    const Eigen::Vector3d h = Eigen::Vector3d::UnitZ().cross(pl->normal).normalized();
+    double lo = 1e9, hi = -1e9, zlo = 1e9, zhi = -1e9;
+    for (const auto& v : pl->polygon) {
+      lo = std::min(lo, v.dot(h)); hi = std::max(hi, v.dot(h));
+      zlo = std::min(zlo, v.z()); zhi = std::max(zhi, v.z());
+    }
+    if (std::abs(hi - lo - 0.30) < 0.01 && std::abs(zhi - zlo - 0.40) < 0.01) side_face = true;
+  }
+  EXPECT_EQ(spheres, 1);
+  EXPECT_TRUE(side_face);
+}
+
 }  // namespace
 }  // namespace afford::perception

@@ -43,6 +43,7 @@ Status SegmentationOptions::Validate() const {
   if (!pos(neighbor_distance)) return Fail("segmentation.neighbor_distance: expected > 0");
   if (!pos(neighbor_angle) || neighbor_angle > M_PI) return Fail("segmentation.neighbor_angle: expected (0, pi]");
   if (min_patch_cells < 1) return Fail("segmentation.min_patch_cells: expected >= 1");
+  if (!pos(step_tolerance)) return Fail("segmentation.step_tolerance: expected > 0 (m)");
   if (!(convex_tolerance >= 0)) return Fail("segmentation.convex_tolerance: expected >= 0");
   if (!pos(voxel_resolution) || !pos(seed_resolution) || seed_resolution < voxel_resolution)
     return Fail("segmentation.voxel_resolution/seed_resolution: expected 0 < voxel <= seed");

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -24,6 +25,15 @@ struct Frame {
   int grid_width = 0, grid_height = 0, grid_step = 0;
   std::vector<int> grid;                 // (grid_width·grid_height) processed index or −1
   Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();  // W
+  // Depth noise of this frame (m, standard deviation at 1 m range; grows with
+  // range², the Kinect model): the median RMS of plane fits to 5×5-cell
+  // windows, measured on grid frames (a noise-free simulated frame gives ~0,
+  // a Kinect frame ~1.5 mm). < 0: not measured (voxel or unorganized input).
+  float noise = -1;
+  // Every distance tolerance used on this frame (fit inliers, depth steps; m
+  // at 1 m range, scaled by max(1, range²)) is at most this:
+  // max(min_tolerance, noise_factor · noise); ∞ when the noise is not measured.
+  float max_tolerance = std::numeric_limits<float>::infinity();
   std::size_t size() const { return points.size(); }
   bool on_grid() const { return grid_width > 0; }
 };
@@ -46,6 +56,12 @@ struct PreprocessOptions {
   int normal_window = 3;        // integral-image half window, in grid cells (≥ 1)
   int knn = 16;                 // k-NN normals: neighbours (≥ 3)
   double max_depth_change = 0.02;  // integral images: relative depth jump that ends a window
+  // Frame::max_tolerance = max(min_tolerance, noise_factor · Frame::noise):
+  // tolerances tuned on Kinect frames (1 cm at 1 m = 15 × the 0.65–0.72 mm
+  // measured on the mOSD learn frames) shrink on cleaner data, down to 2 mm on
+  // noise-free simulated frames.
+  double noise_factor = 20;
+  double min_tolerance = 0.002;    // m at 1 m
   int threads = 0;              // 0: all hardware threads, 1: serial (same results)
   Status Validate() const;
 };

@@ -48,6 +48,11 @@ struct PrimitiveOptions {
   // fit: points of a patch that are no model's inliers join the nearest of
   // the patch's primitives when within assign_distance (m); 0 disables.
   double assign_distance = 0.03;
+  // fit: a segment of several smooth patches (a thin pipe whose normals turn
+  // faster than the patch threshold) becomes one cylinder or sphere when that
+  // model explains this share of its points (and no fewer than the patches'
+  // primitives did).
+  double curved_segment_share = 0.9;
   // Plane boundary polygon: the concave hull (PCL ConcaveHull, alpha
   // `hull_alpha`) of the projected inliers (SPEC §5); false: the convex hull.
   bool concave_boundary = true;

@@ -33,6 +33,10 @@ struct SegmentationOptions {
   double neighbor_angle = 0.155;      // ≈ 8.9° (tuned on mOSD, see docs/RESULTS.md (section 2))
   int min_patch_cells = 20;           // smaller patches dissolve and are refilled
   double convex_tolerance = 0.05;     // ≈ 3°: concave boundaries up to this count as convex
+  // organized: neighbours also part when either lies farther than this (m at
+  // 1 m, · max(1, range²), at most Frame::max_tolerance) from the other's
+  // tangent plane: a depth step between parallel surfaces (drawer fronts).
+  double step_tolerance = 0.01;
   // lccp (PCL): supervoxel voxel/seed resolution (m) and weights.
   double voxel_resolution = 0.02;     // ≥ the voxel-grid leaf (else points are lost)
   double seed_resolution = 0.05;
