@@ -87,7 +87,10 @@ Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::
   if (o.up) {
     up = o.up->normalized();
   } else {
-    const Eigen::Vector3d prior = cloud.X_WS.R * Eigen::Vector3d(0, -1, 0);
+    // Prior: an organized cloud is a camera frame (image up, X_WS·(0,−1,0));
+    // an unorganized one (laser scan, registered scene) is in SPEC's z-up world.
+    const Eigen::Vector3d prior =
+        cloud.organized() ? Eigen::Vector3d(cloud.X_WS.R * Eigen::Vector3d(0, -1, 0)) : Eigen::Vector3d::UnitZ();
     const auto& lab = seg->patch.empty() ? seg->segment : seg->patch;
     const int groups = seg->patch.empty() ? seg->segments : seg->patches;
     std::vector<Eigen::Vector3d> sum(std::max(groups, 0), Eigen::Vector3d::Zero());

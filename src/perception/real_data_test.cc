@@ -266,5 +266,18 @@ TEST(RealDataTest, NoiseFreeSimulatedFrameGivesTrueSizes) {
   EXPECT_TRUE(side_face);
 }
 
+// A laser scan stored in a z-up frame without a camera convention (room_scan2,
+// unorganized): --up auto must give +z (it gave the camera's −y before).
+TEST(RealDataTest, UnorganizedScanFindsZUp) {
+  const std::string file = kShared + "/pcl/room_scan2.pcd";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " missing";
+  auto cloud = LoadCloud(file);
+  ASSERT_TRUE(cloud.ok()) << cloud.message();
+  ASSERT_FALSE(cloud->organized());
+  auto p = Perceive(*cloud, DefaultOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  EXPECT_GT(p->up.z(), std::cos(10.0 * M_PI / 180)) << p->up.transpose();
+}
+
 }  // namespace
 }  // namespace afford::perception

@@ -23,8 +23,9 @@ struct PipelineOptions {
   SegmentationOptions segmentation;
   PrimitiveOptions primitives;
   // World up vector. Unset ("auto"): the normal of the largest plane within
-  // 60° of the sensor's image-up direction (X_WS · (0,−1,0), the optical-frame
-  // convention of PCD/Kinect data), else image-up itself.
+  // 60° of a prior, else the prior: for organized clouds the sensor's image-up
+  // direction (X_WS · (0,−1,0), the optical-frame convention of PCD/Kinect
+  // data), for unorganized ones (laser scans, registered scenes) SPEC's +z.
   std::optional<Eigen::Vector3d> up;
   // Labels of input points: each input point takes the segment and primitive
   // of the processed point that stands for it (Frame::of_input).
