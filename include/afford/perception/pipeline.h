@@ -23,8 +23,9 @@ struct PipelineOptions {
   SegmentationOptions segmentation;
   PrimitiveOptions primitives;
   // World up vector. Unset ("auto"): the normal of the largest plane within
-  // 60° of the sensor's image-up direction (X_WS · (0,−1,0), the optical-frame
-  // convention of PCD/Kinect data), else image-up itself.
+  // 60° of a prior, else the prior: for organized clouds the sensor's image-up
+  // direction (X_WS · (0,−1,0), the optical-frame convention of PCD/Kinect
+  // data), for unorganized ones (laser scans, registered scenes) SPEC's +z.
   std::optional<Eigen::Vector3d> up;
   // Labels of input points: each input point takes the segment and primitive
   // of the processed point that stands for it (Frame::of_input).
@@ -60,5 +61,11 @@ struct Perception {
 // cloud (or when a voxel grid is on); the fallback is reported in `note`.
 Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& options,
                             std::string* note = nullptr);
+
+// Diagnostics of the libraries underneath (process-wide). Off (the default):
+// PCL's console prints nothing, and qhull is never handed input it would
+// complain about (see ConcaveHull2D). On (`--verbose`): PCL's warnings and
+// errors reach stderr.
+void SetLibraryDiagnostics(bool verbose);
 
 }  // namespace afford::perception
