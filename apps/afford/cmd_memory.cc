@@ -57,6 +57,15 @@ Result<memory::Memory> OpenDb(const std::string& path, bool create) {
   return memory::Memory::Open(path, o);
 }
 
+// Commands that only read (list, show, export, rebuild) never change the file,
+// not even a 0-byte or empty SQLite file (docs/ROBUSTNESS.md).
+Result<memory::Memory> OpenDbReadOnly(const std::string& path) {
+  memory::Memory::Options o;
+  o.create = false;
+  o.read_only = true;
+  return memory::Memory::Open(path, o);
+}
+
 // ---------------------------------------------------------------------------
 
 int AddScene(int argc, char** argv) {
@@ -97,7 +106,7 @@ int List(int argc, char** argv) {
   cli::Parser p("afford memory list", "Lists the scenes of a memory with their observation and action counts.");
   p.Option("--db", "FILE", "memory database", &db, true);
   if (int rc = p.Parse(argc, argv, 2)) return cli::Done(rc);
-  auto m = OpenDb(db, false);
+  auto m = OpenDbReadOnly(db);
   if (!m) return cli::Fail(m.message());
   auto scenes = m->Scenes();
   if (!scenes) return cli::Fail(scenes.message());
@@ -137,7 +146,7 @@ int Show(int argc, char** argv) {
   p.Integer("--last", "N", "show the last N observations (default 20, 0 = all)", &last);
   if (int rc = p.Parse(argc, argv, 2)) return cli::Done(rc);
   if (scene <= 0) return cli::Fail("memory show: --scene: expected a scene id (see afford memory list)");
-  auto m = OpenDb(db, false);
+  auto m = OpenDbReadOnly(db);
   if (!m) return cli::Fail(m.message());
   auto s = m->Scene(scene);
   if (!s) return cli::Fail(s.message());
@@ -308,7 +317,7 @@ int Export(int argc, char** argv) {
   p.Integer("--scene", "ID", "export only this scene", &scene);
   p.Option("--out", "FILE", "write here instead of stdout", &out);
   if (int rc = p.Parse(argc, argv, 2)) return cli::Done(rc);
-  auto m = OpenDb(db, false);
+  auto m = OpenDbReadOnly(db);
   if (!m) return cli::Fail(m.message());
   Result<std::string> text = std::string();
   if (scene > 0) {
@@ -365,7 +374,7 @@ int Rebuild(int argc, char** argv) {
   p.Integer("--threads", "N", "worker threads, 0 = all cores (default 0)", &threads);
   p.Flag("--no-bimanual", "skip the bimanual layers", &no_bimanual);
   if (int rc = p.Parse(argc, argv, 2)) return cli::Done(rc);
-  auto m = OpenDb(db, false);
+  auto m = OpenDbReadOnly(db);
   if (!m) return cli::Fail(m.message());
   std::vector<std::int64_t> ids;
   if (scene > 0) {

@@ -62,6 +62,7 @@ int ValidateNext(int argc, char** argv) {
 
   memory::Memory::Options mo;
   mo.create = false;
+  mo.read_only = true;  // reads the log only: the file stays byte-identical
   auto mem = memory::Memory::Open(db, mo);
   if (!mem) return cli::Fail(mem.message());
   fusion::FusedScene::Options fo;

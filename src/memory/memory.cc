@@ -888,7 +888,13 @@ Result<std::string> Memory::ExportScene(std::int64_t scene_id) const {
   json oj = json::array();
   for (const auto& o : *obs) oj.push_back(ObsJson(o));
   s["observations"] = oj;
-  return s.dump();
+  // Text columns are stored as given; a damaged file can hold invalid UTF-8,
+  // which JSON cannot carry: a one-line error instead of nlohmann's throw.
+  try {
+    return s.dump();
+  } catch (const json::exception& e) {
+    return Fail(path_, ": scene ", scene_id, ": stored text is not valid UTF-8, cannot export (", e.what(), ")");
+  }
 }
 
 Result<std::string> Memory::Export() const {
@@ -904,7 +910,11 @@ Result<std::string> Memory::Export() const {
     arr.push_back(json::parse(*t));
   }
   root["scenes"] = arr;
-  return root.dump(1);
+  try {
+    return root.dump(1);
+  } catch (const json::exception& e) {
+    return Fail(path_, ": cannot export (", e.what(), ")");
+  }
 }
 
 Result<std::vector<std::int64_t>> Memory::Import(std::string_view text, std::string_view source) {

@@ -529,5 +529,57 @@ TEST_F(MemoryTest, ReadOnlyOpen) {
   EXPECT_FALSE(m->AddObservation(1, Sel(0.1f)).ok());
 }
 
+// The malformed databases of fuzz/regressions/memory (0 bytes, an empty SQLite
+// file, afford's table names with wrong columns, a scene whose stored JSON has
+// flipped bytes): a read-only open and every read leave the file
+// byte-identical, and each failure is one line.
+TEST_F(MemoryTest, ReadOnlyReadsLeaveMalformedFilesByteIdentical) {
+  const fs::path corpus = fs::path(AFFORD_DATA_DIR).parent_path() / "fuzz" / "regressions" / "memory";
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(corpus)) {
+    if (e.path().extension() != ".sqlite") continue;
+    SCOPED_TRACE(e.path().filename().string());
+    const fs::path copy = dir_ / e.path().filename();
+    fs::copy_file(e.path(), copy);
+    const std::string before = ReadAll(copy.string());
+    Memory::Options ro;
+    ro.read_only = true;
+    ro.create = false;
+    auto one_line = [](const std::string& m) { return !m.empty() && m.find('\n') == std::string::npos; };
+    {
+      auto m = Memory::Open(copy.string(), ro);
+      if (!m.ok()) {
+        EXPECT_TRUE(one_line(m.message())) << m.message();
+      } else if (auto scenes = m->Scenes(); !scenes.ok()) {
+        EXPECT_TRUE(one_line(scenes.message())) << scenes.message();
+      } else {
+        auto text = m->Export();
+        if (!text.ok()) {
+          EXPECT_TRUE(one_line(text.message())) << text.message();
+        }
+        for (const auto& s : *scenes) (void)m->Observations(s.id);
+      }
+    }
+    EXPECT_EQ(ReadAll(copy.string()), before);
+    ++n;
+  }
+  EXPECT_GE(n, 4u);
+}
+
+TEST_F(MemoryTest, ExportOfInvalidUtf8IsAnErrorNotAnAbort) {
+  const fs::path src = fs::path(AFFORD_DATA_DIR).parent_path() / "fuzz" / "regressions" / "memory" /
+                       "corrupt_scene_json.sqlite";
+  fs::copy_file(src, path_, fs::copy_options::overwrite_existing);
+  Memory::Options ro;
+  ro.read_only = true;
+  ro.create = false;
+  auto m = Memory::Open(path_, ro);
+  ASSERT_TRUE(m.ok()) << m.message();
+  auto text = m->Export();
+  ASSERT_FALSE(text.ok());
+  EXPECT_NE(text.message().find("not valid UTF-8"), std::string::npos) << text.message();
+  EXPECT_EQ(text.message().find('\n'), std::string::npos);
+}
+
 }  // namespace
 }  // namespace afford::memory

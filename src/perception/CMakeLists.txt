@@ -12,6 +12,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io filters features search kdtr
 afford_add_library(perception
   SOURCES
     cloud_io.cc
+    cloud_header.cc
     preprocess.cc
     registration.cc
     organized.cc
@@ -42,3 +43,5 @@ afford_add_test(perception_metrics_test SOURCES metrics_test.cc DEPS afford::per
 afford_add_test(perception_real_data_test SOURCES real_data_test.cc
                 DEPS afford::perception afford::hierarchy afford::io LABELS perception)
 afford_add_benchmark(perception_benchmark SOURCES perception_benchmark.cc DEPS afford::perception)
+afford_add_test(perception_cloud_robustness_test SOURCES cloud_robustness_test.cc
+                DEPS afford::perception LABELS perception)

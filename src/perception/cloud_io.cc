@@ -15,6 +15,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cloud_header.h"
 #include "pcl_console.h"
 #include "afford/perception/cloud.h"
 
@@ -124,6 +125,12 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
   if (ec || bytes == 0) return Fail(path, ": empty file (expected a point cloud)");
 
   const std::string ext = Lower(fs::path(path).extension().string());
+  // Our own strict header check first: PCL trusts sizes and counts.
+  if (ext == ".pcd") {
+    if (auto h = internal::CheckPcdHeader(path, bytes); !h) return h.error();
+  } else if (ext == ".ply") {
+    if (auto h = internal::CheckPlyHeader(path, bytes); !h) return h.error();
+  }
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
@@ -167,6 +174,10 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
   for (const auto* f : {fx, fy, fz})
     if (f->datatype != pcl::PCLPointField::FLOAT32 && f->datatype != pcl::PCLPointField::FLOAT64)
       return Fail(path, ": field ", f->name, " is not float or double");
+  for (const auto& f : blob.fields)
+    if (std::uint64_t{f.offset} + ScalarSize(f.datatype) > blob.point_step)
+      return Fail(path, ": field ", f.name, " lies outside the point (offset ", f.offset, ", ",
+                  blob.point_step, " bytes per point)");
   const pcl::PCLPointField* fc = FindField(blob, "rgba");
   if (!fc) fc = FindField(blob, "rgb");
   if (fc && ScalarSize(fc->datatype) != 4) fc = nullptr;  // not packed colour
@@ -210,11 +221,12 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
                           static_cast<float>(ReadScalar(p + fy->offset, fy->datatype)),
                           static_cast<float>(ReadScalar(p + fz->offset, fz->datatype)));
     }
-    if (!v.allFinite()) {
+    if (!identity && v.allFinite()) v = R * v + t;
+    // Non-finite and absurdly far points (beyond kMaxCoordinate, e.g. 3e38
+    // that overflows kd-trees) are invalid alike.
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxCoordinate) {
       v.setConstant(nan);
       ++dropped;
-    } else if (!identity) {
-      v = R * v + t;
     }
     cloud.points[i] = v;
     if (fc) {
@@ -225,7 +237,9 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
     if (fl) cloud.labels[i] = static_cast<std::int32_t>(ReadScalar(p + fl->offset, fl->datatype));
   }
   cloud.dropped = dropped;
-  if (dropped == n) return Fail(path, ": no finite points (all ", n, " are NaN or Inf)");
+  if (dropped == n)
+    return Fail(path, ": no finite points within ", kMaxCoordinate, " m (all ", n,
+                " are NaN, Inf or farther)");
   return cloud;
 }
 

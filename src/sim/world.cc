@@ -54,6 +54,9 @@ Result<World> World::Load(const std::string& path, const WorldOptions& options) 
 
 Result<World> World::FromXml(std::string_view xml_in, std::string_view name,
                              const WorldOptions& options) {
+  // MuJoCo exits the process (mju_error) on an empty in-memory file.
+  if (xml_in.find_first_not_of(" \t\r\n") == std::string_view::npos)
+    return Fail(name, ": empty MJCF text (expected a <mujoco> model)");
   auto xml = InsertBefore(std::string(xml_in), "</worldbody>", options.worldbody_extra, name);
   if (!xml) return xml.error();
   xml = InsertBefore(std::move(*xml), "</mujoco>", options.model_extra, name);

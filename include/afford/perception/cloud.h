@@ -5,7 +5,10 @@
 // width × height image grid), so that per-point results (labels files,
 // evaluation) can be reported against the file. Non-finite points (NaN or
 // ±Inf in any coordinate) are stored as NaN and counted in `dropped`; every
-// algorithm skips them. Coordinates are metres in the world frame W: the file's
+// algorithm skips them. So are points farther than kMaxCoordinate from the
+// world origin in any coordinate (after the sensor pose): no scene is a
+// thousand kilometres wide, and such values (up to 3e38 in corrupt files)
+// overflow the squared distances of kd-trees and voxel grids inside PCL. Coordinates are metres in the world frame W: the file's
 // sensor pose (PCD VIEWPOINT, PLY obj_info viewpoint) or an explicit pose is
 // applied on load (p_W = X_WS · p_S).
 #pragma once
@@ -35,6 +38,9 @@ struct RigidPose {
   bool IsIdentity() const { return R.isIdentity(0) && t.isZero(0); }
 };
 
+// |x|, |y|, |z| above this (metres, in W) make a point invalid on load.
+inline constexpr float kMaxCoordinate = 1e6f;
+
 struct Cloud {
   std::string source;                  // file name (for messages), may be empty
   int width = 0;                       // points per row (organized) or N (unorganized)
@@ -43,7 +49,7 @@ struct Cloud {
   std::vector<std::uint32_t> rgb;      // (N) 0x00RRGGBB, or empty when the file has no colour
   std::vector<std::int32_t> labels;    // (N) the file's `label` field, or empty
   RigidPose X_WS;                      // sensor-to-world transform
-  std::size_t dropped = 0;             // non-finite input points (stored as NaN)
+  std::size_t dropped = 0;             // non-finite or beyond-kMaxCoordinate input points (stored as NaN)
 
   std::size_t size() const { return points.size(); }
   bool organized() const { return height > 1; }
@@ -70,7 +76,11 @@ struct LoadOptions {
 //   "scan.pcd: not a PCD file (bad or truncated header)"
 //   "scan.pcd: truncated data (expected 307200 points)"
 //   "scan.pcd: no x/y/z fields"          "scan.pcd: empty cloud (0 points)"
-//   "scan.pcd: no finite points"         "scan.xyz: unknown extension (expected .pcd or .ply)"
+//   "scan.pcd: no finite points ..."     "scan.xyz: unknown extension (expected .pcd or .ply)"
+// Headers are checked strictly before PCL reads the file (sizes, counts and
+// claimed points against the file's size; no list properties on PLY vertices):
+//   "scan.pcd: PCD header: SIZE: expected 1, 2, 4 or 8 per field, got '-4'"
+//   "scan.ply: PLY header: element vertex: list properties are not supported"
 Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options = {});
 
 // Parses a pose given as 7 numbers "tx ty tz qw qx qy qz" (PCD VIEWPOINT
