@@ -4,7 +4,7 @@ PRESET    ?= release
 JOBS      ?= $(shell nproc)
 AFFORD    := $(BUILD_DIR)/apps/afford/afford
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench fuzz clean
 
 all: build
 
@@ -25,6 +25,9 @@ test: build
 
 bench: build
 	@scripts/bench $(BUILD_DIR)
+
+fuzz:
+	@scripts/fuzz
 
 clean:
 	rm -rf $(BUILD_DIR)

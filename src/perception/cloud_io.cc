@@ -53,6 +53,13 @@ int ScalarSize(std::uint8_t datatype) {
   }
 }
 
+// A label keeps its 32 bits (a UINT32 above 2^31 wraps to a negative int, as
+// C++20 defines); a float label that is NaN or outside 32 bits becomes 0.
+std::int32_t LabelValue(double d) {
+  if (!(d >= -2147483648.0 && d < 4294967296.0)) return 0;
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::int64_t>(d)));
+}
+
 const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& blob, const char* name) {
   for (const auto& f : blob.fields)
     if (f.name == name) return &f;
@@ -234,7 +241,7 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
       std::memcpy(&c, p + fc->offset, 4);
       cloud.rgb[i] = c & 0x00FFFFFFu;
     }
-    if (fl) cloud.labels[i] = static_cast<std::int32_t>(ReadScalar(p + fl->offset, fl->datatype));
+    if (fl) cloud.labels[i] = LabelValue(ReadScalar(p + fl->offset, fl->datatype));
   }
   cloud.dropped = dropped;
   if (dropped == n)
