@@ -39,6 +39,9 @@ endfunction()
 # replay programs (sanitized) and the standalone fuzz programs.
 function(afford_fuzz_readers SET)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    return()
+  endif()
   list(TRANSFORM ARG_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
   add_library(fuzz_readers_${SET} OBJECT EXCLUDE_FROM_ALL ${ARG_SOURCES})
   afford_copy_compile_settings(fuzz_readers_${SET} ${ARG_DEPS})
@@ -51,7 +54,10 @@ endfunction()
 # takes long to build with clang's sanitizers.
 function(afford_add_fuzz_target NAME)
   cmake_parse_arguments(ARG "" "READERS" "DEPS;STANDALONE;SEEDS" ${ARGN})
-  set(objects $<TARGET_OBJECTS:fuzz_readers_${ARG_READERS}>)
+  set(objects)
+  if(TARGET fuzz_readers_${ARG_READERS})
+    set(objects $<TARGET_OBJECTS:fuzz_readers_${ARG_READERS}>)
+  endif()
   if(AFFORD_FUZZ)
     if(ARG_STANDALONE)
       add_executable(fuzz_${NAME} fuzz_${NAME}.cc fuzz_common.cc ${objects})
@@ -96,7 +102,9 @@ afford_fuzz_readers(primitives SOURCES src/io/primitives_json.cc DEPS afford::io
 afford_fuzz_readers(hierarchy SOURCES src/hierarchy/hierarchy.cc DEPS afford::hierarchy)
 afford_fuzz_readers(robot SOURCES src/hierarchy/embodiment.cc DEPS afford::hierarchy)
 afford_fuzz_readers(preset SOURCES src/perception/preset.cc DEPS afford::perception)
-afford_fuzz_readers(poses SOURCES src/perception/registration.cc DEPS afford::perception)
+# The pose list reader lives in registration.cc with PCL's ICP, whose sanitized
+# compile takes many minutes: its replay links the normal (uninstrumented) copy.
+afford_fuzz_readers(poses SOURCES DEPS afford::perception)
 afford_fuzz_readers(world SOURCES src/sim/world.cc DEPS afford::sim)
 
 set(cloud_libs afford::core Eigen3::Eigen ${PCL_LIBRARIES})

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/LU>  // determinant
+
 #include "afford/perception/registration.h"
 #include "fuzz_target.h"
 
