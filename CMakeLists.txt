@@ -89,3 +89,4 @@ endif()
 
 # cmake --install: binary, headers, libraries, data, CMake package afford::afford.
 include(cmake/AffordInstall.cmake)
+add_subdirectory(fuzz)

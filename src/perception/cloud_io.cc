@@ -15,6 +15,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cloud_header.h"
 #include "pcl_console.h"
 #include "afford/perception/cloud.h"
 
@@ -50,6 +51,13 @@ int ScalarSize(std::uint8_t datatype) {
     case pcl::PCLPointField::FLOAT64: return 8;
     default: return 0;
   }
+}
+
+// A label keeps its 32 bits (a UINT32 above 2^31 wraps to a negative int, as
+// C++20 defines); a float label that is NaN or outside 32 bits becomes 0.
+std::int32_t LabelValue(double d) {
+  if (!(d >= -2147483648.0 && d < 4294967296.0)) return 0;
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::int64_t>(d)));
 }
 
 const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& blob, const char* name) {
@@ -124,6 +132,12 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
   if (ec || bytes == 0) return Fail(path, ": empty file (expected a point cloud)");
 
   const std::string ext = Lower(fs::path(path).extension().string());
+  // Our own strict header check first: PCL trusts sizes and counts.
+  if (ext == ".pcd") {
+    if (auto h = internal::CheckPcdHeader(path, bytes); !h) return h.error();
+  } else if (ext == ".ply") {
+    if (auto h = internal::CheckPlyHeader(path, bytes); !h) return h.error();
+  }
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
@@ -167,6 +181,10 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
   for (const auto* f : {fx, fy, fz})
     if (f->datatype != pcl::PCLPointField::FLOAT32 && f->datatype != pcl::PCLPointField::FLOAT64)
       return Fail(path, ": field ", f->name, " is not float or double");
+  for (const auto& f : blob.fields)
+    if (std::uint64_t{f.offset} + ScalarSize(f.datatype) > blob.point_step)
+      return Fail(path, ": field ", f.name, " lies outside the point (offset ", f.offset, ", ",
+                  blob.point_step, " bytes per point)");
   const pcl::PCLPointField* fc = FindField(blob, "rgba");
   if (!fc) fc = FindField(blob, "rgb");
   if (fc && ScalarSize(fc->datatype) != 4) fc = nullptr;  // not packed colour
@@ -210,11 +228,12 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
                           static_cast<float>(ReadScalar(p + fy->offset, fy->datatype)),
                           static_cast<float>(ReadScalar(p + fz->offset, fz->datatype)));
     }
-    if (!v.allFinite()) {
+    if (!identity && v.allFinite()) v = R * v + t;
+    // Non-finite and absurdly far points (beyond kMaxCoordinate, e.g. 3e38
+    // that overflows kd-trees) are invalid alike.
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxCoordinate) {
       v.setConstant(nan);
       ++dropped;
-    } else if (!identity) {
-      v = R * v + t;
     }
     cloud.points[i] = v;
     if (fc) {
@@ -222,10 +241,12 @@ Result<Cloud> LoadCloud(const std::string& path, const LoadOptions& options) {
       std::memcpy(&c, p + fc->offset, 4);
       cloud.rgb[i] = c & 0x00FFFFFFu;
     }
-    if (fl) cloud.labels[i] = static_cast<std::int32_t>(ReadScalar(p + fl->offset, fl->datatype));
+    if (fl) cloud.labels[i] = LabelValue(ReadScalar(p + fl->offset, fl->datatype));
   }
   cloud.dropped = dropped;
-  if (dropped == n) return Fail(path, ": no finite points (all ", n, " are NaN or Inf)");
+  if (dropped == n)
+    return Fail(path, ": no finite points within ", kMaxCoordinate, " m (all ", n,
+                " are NaN, Inf or farther)");
   return cloud;
 }
 
