@@ -13,5 +13,6 @@ int ValidateNext(int argc, char** argv);      // afford validate-next   (cmd_val
 int BenchPerception(int argc, char** argv);   // afford bench perception (cmd_bench_perception.cc)
 int BenchHierarchy(int argc, char** argv);    // afford bench hierarchy (cmd_bench_hierarchy.cc)
 int SimCapture(int argc, char** argv);        // afford sim capture     (cmd_sim_capture.cc)
+int SimValidate(int argc, char** argv);       // afford sim validate    (cmd_sim_validate.cc)
 
 }  // namespace afford::cmd

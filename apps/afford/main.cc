@@ -33,6 +33,8 @@ constexpr Command kCommands[] = {
      "throughput of the affordance hierarchy evaluation"},
     {"sim", "capture", afford::cmd::SimCapture,
      "simulated depth frames of an MJCF world, labelled"},
+    {"sim", "validate", afford::cmd::SimValidate,
+     "run validation actions in a simulated world into the memory"},
 };
 
 void PrintHelp() {
