@@ -7,6 +7,7 @@ add_executable(afford
   cmd_eval_segmentation.cc
   cmd_bench_perception.cc
   cmd_eval_synthetic.cc
+  cmd_eval_kitchen.cc
   cmd_memory.cc
   cmd_validate_next.cc
   cmd_sim_capture.cc
@@ -15,6 +16,7 @@ add_executable(afford
 target_link_libraries(afford PRIVATE afford::io afford::hierarchy afford::perception
                       afford::fusion afford::memory afford::selection afford::evaluation)
 target_link_libraries(afford PRIVATE afford::sim afford::selection_scene afford::sim_validate)
+target_link_libraries(afford PRIVATE afford::evaluation_kitchen)
 target_include_directories(afford PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 afford_add_test(afford_cli_test SOURCES afford_cli_test.cc DEPS afford::io afford::hierarchy)

@@ -8,6 +8,7 @@ int Evaluate(int argc, char** argv);          // afford evaluate        (cmd_eva
 int Detect(int argc, char** argv);            // afford detect          (cmd_detect.cc)
 int EvalSegmentation(int argc, char** argv);  // afford eval segmentation (cmd_eval_segmentation.cc)
 int EvalSynthetic(int argc, char** argv);     // afford eval synthetic  (cmd_eval_synthetic.cc)
+int EvalKitchen(int argc, char** argv);       // afford eval kitchen    (cmd_eval_kitchen.cc)
 int Memory(int argc, char** argv);            // afford memory ...      (cmd_memory.cc)
 int ValidateNext(int argc, char** argv);      // afford validate-next   (cmd_validate_next.cc)
 int BenchPerception(int argc, char** argv);   // afford bench perception (cmd_bench_perception.cc)

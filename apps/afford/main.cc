@@ -23,6 +23,8 @@ constexpr Command kCommands[] = {
      "score segmentation and primitives on labelled clouds"},
     {"eval", "synthetic", afford::cmd::EvalSynthetic,
      "the synthetic evidence-fusion experiments of thesis 7.1"},
+    {"eval", "kitchen", afford::cmd::EvalKitchen,
+     "the kitchen experiment of thesis 7.2.1: G-Prismatic validated by grasping in simulation"},
     {"memory", nullptr, afford::cmd::Memory,
      "inspect the observation memory (list, show, export, import, rebuild)"},
     {"validate-next", nullptr, afford::cmd::ValidateNext,

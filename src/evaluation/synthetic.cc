@@ -11,6 +11,7 @@
 #include <set>
 
 #include "afford/belief/belief.h"
+#include "afford/evaluation/plot.h"
 
 namespace afford::evaluation::synthetic {
 
@@ -258,20 +259,23 @@ void KernelRow(const Grid& grid, std::size_t ref, double sigma, double* out) {
     for (int c = 0; c < grid.cols; ++c) out[static_cast<std::size_t>(r) * grid.cols + c] = kr[r] * kc[c];
 }
 
-double MacroF1(const Confusion& m) {
+MacroScores Macro(const Confusion& m) {
   // count[pred][truth]; class c: TP = [c][c], FP = [c][!c], FN = [!c][c].
-  double p = 0, r = 0;
+  MacroScores s;
   for (int c = 0; c < 2; ++c) {
     const double tp = static_cast<double>(m.count[c][c]);
     const double fp = static_cast<double>(m.count[c][1 - c]);
     const double fn = static_cast<double>(m.count[1 - c][c]);
-    p += (tp + fp) > 0 ? tp / (tp + fp) : 0.0;
-    r += (tp + fn) > 0 ? tp / (tp + fn) : 0.0;
+    s.precision += (tp + fp) > 0 ? tp / (tp + fp) : 0.0;
+    s.recall += (tp + fn) > 0 ? tp / (tp + fn) : 0.0;
   }
-  p *= 0.5;
-  r *= 0.5;
-  return (p + r) > 0 ? 2.0 * p * r / (p + r) : 0.0;
+  s.precision *= 0.5;
+  s.recall *= 0.5;
+  s.f1 = (s.precision + s.recall) > 0 ? 2.0 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+  return s;
 }
+
+double MacroF1(const Confusion& m) { return Macro(m).f1; }
 
 std::size_t FuseObservation(const Grid& grid, std::size_t ref, double sigma, double eta,
                             bool positive, double* b, double* d, double* scratch) {
@@ -566,129 +570,48 @@ const Row* FindRow(const Report& report, std::string_view strategy, double sigma
 // ---------------------------------------------------------------------------
 
 std::string ToSvg(const Report& report) {
-  // Series = (strategy, σ) in row order.
-  struct Series {
-    std::string strategy;
-    double sigma;
-    std::vector<const Row*> rows;
-  };
-  std::vector<Series> series;
+  // Series = (strategy, σ) in row order; colour by σ, dash by strategy.
   std::vector<std::string> strategies;
   std::vector<double> sigmas;
-  int k_min = 1 << 30, k_max = 0;
   double c_max = 0;
+  plot::Figure fig;
+  const auto label = [](const Row& r) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s sigma=%g", r.strategy.c_str(), r.sigma);
+    return std::string(b);
+  };
   for (const Row& r : report.rows) {
-    if (series.empty() || series.back().strategy != r.strategy || series.back().sigma != r.sigma)
-      series.push_back({r.strategy, r.sigma, {}});
-    series.back().rows.push_back(&r);
-    if (std::find(strategies.begin(), strategies.end(), r.strategy) == strategies.end())
-      strategies.push_back(r.strategy);
-    if (std::find(sigmas.begin(), sigmas.end(), r.sigma) == sigmas.end()) sigmas.push_back(r.sigma);
-    k_min = std::min(k_min, r.k);
-    k_max = std::max(k_max, r.k);
+    if (fig.series.empty() || fig.series.back().label != label(r)) {
+      if (std::find(strategies.begin(), strategies.end(), r.strategy) == strategies.end())
+        strategies.push_back(r.strategy);
+      if (std::find(sigmas.begin(), sigmas.end(), r.sigma) == sigmas.end()) sigmas.push_back(r.sigma);
+      plot::Series se;
+      se.label = label(r);
+      se.color = static_cast<int>(std::find(sigmas.begin(), sigmas.end(), r.sigma) - sigmas.begin());
+      se.dash = static_cast<int>(std::find(strategies.begin(), strategies.end(), r.strategy) - strategies.begin());
+      se.y.resize(3);
+      fig.series.push_back(std::move(se));
+    }
+    plot::Series& se = fig.series.back();
+    se.x.push_back(r.k);
+    se.y[0].push_back(r.f1_mean);
+    se.y[1].push_back(r.uncertainty_mean);
+    se.y[2].push_back(r.conflict_mean);
     c_max = std::max(c_max, r.conflict_mean);
   }
-  if (k_max <= k_min) k_max = k_min + 1;
-  // Conflict axis: a round upper bound.
-  double c_top = 0.05;
-  while (c_top < c_max) c_top += 0.05;
-
-  static const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
-                                  "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
-  static const char* kDash[] = {"", "6,3", "2,2", "8,3,2,3"};
-  const int panel_w = 340, panel_h = 260, left = 60, top = 50, gap = 70;
-  const int legend_w = 190;
-  const int width = left + 3 * panel_w + 2 * gap + 30 + legend_w;
-  const int height = top + panel_h + 70;
-  std::string s;
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
-                "viewBox=\"0 0 %d %d\" font-family=\"sans-serif\" font-size=\"12\">\n"
-                "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                width, height, width, height);
-  s += buf;
   const char* title = report.experiment == Experiment::kGrid ? "equidistant observations, positions"
                       : report.experiment == Experiment::kActive
                           ? "selected observations, positions"
                           : "selected observations, orientations";
-  std::snprintf(buf, sizeof buf,
-                "<text x=\"%d\" y=\"22\" font-size=\"15\">afford eval synthetic --exp %s: %s "
-                "(%d runs, seed %llu, eta %g)</text>\n",
-                left, std::string(ToString(report.experiment)).c_str(), title,
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "afford eval synthetic --exp %s: %s (%d runs, seed %llu, eta %g)",
+                std::string(ToString(report.experiment)).c_str(), title,
                 report.rows.empty() ? 0 : report.rows[0].runs,
                 static_cast<unsigned long long>(report.seed), report.eta);
-  s += buf;
-  const char* names[3] = {"mean F1", "mean uncertainty u", "mean conflict b*d"};
-  const double tops[3] = {1.0, 1.0, c_top};
-  for (int p = 0; p < 3; ++p) {
-    const int x0 = left + p * (panel_w + gap), y0 = top;
-    auto X = [&](double k) { return x0 + (k - k_min) / (k_max - k_min) * panel_w; };
-    auto Y = [&](double v) { return y0 + panel_h - v / tops[p] * panel_h; };
-    std::snprintf(buf, sizeof buf,
-                  "<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"none\" stroke=\"black\"/>\n"
-                  "<text x=\"%d\" y=\"%d\" text-anchor=\"middle\">%s</text>\n"
-                  "<text x=\"%d\" y=\"%d\" text-anchor=\"middle\">number of observations K</text>\n",
-                  x0, y0, panel_w, panel_h, x0 + panel_w / 2, y0 - 8, names[p], x0 + panel_w / 2,
-                  y0 + panel_h + 36);
-    s += buf;
-    // y ticks: 5 intervals.
-    for (int t = 0; t <= 5; ++t) {
-      const double v = tops[p] * t / 5.0;
-      std::snprintf(buf, sizeof buf,
-                    "<line x1=\"%d\" y1=\"%.1f\" x2=\"%d\" y2=\"%.1f\" stroke=\"#ddd\"/>"
-                    "<text x=\"%d\" y=\"%.1f\" text-anchor=\"end\">%.2f</text>\n",
-                    x0, Y(v), x0 + panel_w, Y(v), x0 - 5, Y(v) + 4, v);
-      s += buf;
-    }
-    // x ticks at the K values of the first series (at most ~10 labels).
-    if (!series.empty()) {
-      const auto& rows = series[0].rows;
-      const std::size_t step = std::max<std::size_t>(1, (rows.size() + 9) / 10);
-      for (std::size_t i = 0; i < rows.size(); i += step) {
-        std::snprintf(buf, sizeof buf,
-                      "<line x1=\"%.1f\" y1=\"%d\" x2=\"%.1f\" y2=\"%d\" stroke=\"black\"/>"
-                      "<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\">%d</text>\n",
-                      X(rows[i]->k), y0 + panel_h, X(rows[i]->k), y0 + panel_h + 5, X(rows[i]->k),
-                      y0 + panel_h + 18, rows[i]->k);
-        s += buf;
-      }
-    }
-    for (const Series& se : series) {
-      const int ci = static_cast<int>(std::find(sigmas.begin(), sigmas.end(), se.sigma) - sigmas.begin());
-      const int di = static_cast<int>(std::find(strategies.begin(), strategies.end(), se.strategy) -
-                                      strategies.begin());
-      s += "<polyline fill=\"none\" stroke-width=\"1.8\" stroke=\"";
-      s += kColors[ci % 8];
-      s += "\"";
-      if (kDash[di % 4][0]) s += std::string(" stroke-dasharray=\"") + kDash[di % 4] + "\"";
-      s += " points=\"";
-      for (const Row* r : se.rows) {
-        const double v = p == 0 ? r->f1_mean : p == 1 ? r->uncertainty_mean : r->conflict_mean;
-        std::snprintf(buf, sizeof buf, "%.1f,%.1f ", X(r->k), Y(std::min(v, tops[p])));
-        s += buf;
-      }
-      s += "\"/>\n";
-    }
-  }
-  // Legend.
-  const int lx = left + 3 * panel_w + 2 * gap + 20;
-  int ly = top + 6;
-  for (const Series& se : series) {
-    const int ci = static_cast<int>(std::find(sigmas.begin(), sigmas.end(), se.sigma) - sigmas.begin());
-    const int di = static_cast<int>(std::find(strategies.begin(), strategies.end(), se.strategy) -
-                                    strategies.begin());
-    std::snprintf(buf, sizeof buf,
-                  "<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\" stroke=\"%s\" stroke-width=\"2\"%s%s%s/>"
-                  "<text x=\"%d\" y=\"%d\">%s sigma=%g</text>\n",
-                  lx, ly, lx + 28, ly, kColors[ci % 8], kDash[di % 4][0] ? " stroke-dasharray=\"" : "",
-                  kDash[di % 4], kDash[di % 4][0] ? "\"" : "", lx + 34, ly + 4, se.strategy.c_str(),
-                  se.sigma);
-    s += buf;
-    ly += 16;
-  }
-  s += "</svg>\n";
-  return s;
+  fig.title = buf;
+  fig.x_label = "number of observations K";
+  fig.panels = {{"mean F1", 1.0}, {"mean uncertainty u", 1.0}, {"mean conflict b*d", plot::RoundTop(c_max, 0.05)}};
+  return plot::ToSvg(fig);
 }
 
 }  // namespace afford::evaluation::synthetic

@@ -14,6 +14,7 @@ afford_add_library(perception
     cloud_io.cc
     preprocess.cc
     registration.cc
+    labelled.cc  # segments from given point labels (include/afford/perception/labelled.h)
     organized.cc
     segmentation.cc
     primitives.cc

@@ -104,6 +104,7 @@ Result<Cloud> Register(std::vector<Cloud> clouds, const RegistrationOptions& o,
   out.source = clouds[0].source + " (+" + std::to_string(clouds.size() - 1) + " registered)";
   out.X_WS = clouds[0].X_WS;
   const bool rgb = std::all_of(clouds.begin(), clouds.end(), [](const Cloud& c) { return c.has_rgb(); });
+  const bool labels = std::all_of(clouds.begin(), clouds.end(), [](const Cloud& c) { return c.has_labels(); });
   pcl::PointCloud<PointN>::Ptr scene = to_pcl(clouds[0]);
   if (o.icp) scene = with_normals(scene);
   for (std::size_t k = 1; k < clouds.size(); ++k) {
@@ -144,6 +145,7 @@ Result<Cloud> Register(std::vector<Cloud> clouds, const RegistrationOptions& o,
       }
       out.points.push_back(p);
       if (rgb) out.rgb.push_back(c.rgb[i]);
+      if (labels) out.labels.push_back(c.labels[i]);
     }
   }
   out.width = static_cast<int>(out.points.size());

@@ -120,7 +120,11 @@ void KernelRow(const Grid& grid, std::size_t ref, double sigma, double* out);
 struct Confusion {
   std::uint64_t count[2][2] = {{0, 0}, {0, 0}};
 };
-double MacroF1(const Confusion& c);
+struct MacroScores {
+  double precision = 0, recall = 0, f1 = 0;  // P, R, 2PR/(P+R) as above
+};
+MacroScores Macro(const Confusion& c);
+double MacroF1(const Confusion& c);  // Macro(c).f1
 
 // acc ← acc ⊕ ω for one observation at ref with outcome `positive` and
 // certainty eta (weights η·δ < kMinKernel skip the sample). b, d have N

@@ -33,7 +33,8 @@ struct RegistrationOptions {
   Status Validate() const;
 };
 
-// Merges clouds (already in W) into one unorganized cloud. The first cloud is
+// Merges clouds (already in W) into one unorganized cloud (colours and labels
+// kept when every cloud has them). The first cloud is
 // the reference for ICP. A single cloud is returned unchanged (organized).
 // `refined` (optional) receives the ICP-corrected poses.
 Result<Cloud> Register(std::vector<Cloud> clouds, const RegistrationOptions& options,
