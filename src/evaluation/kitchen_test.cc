@@ -42,7 +42,9 @@ TEST(Kitchen, CsvSchemaAndValidationCounts) {
     EXPECT_TRUE(w.segmentation == "world" || w.segmentation == "afford");
     EXPECT_TRUE(w.strategy == "paper" || w.strategy == "boundary");
     const std::string key = w.strategy + "/" + w.segmentation;
-    if (last.count(key)) EXPECT_GT(w.validations, last[key]);
+    if (last.count(key)) {
+      EXPECT_GT(w.validations, last[key]);
+    }
     last[key] = w.validations;
     EXPECT_GE(w.f1, 0.0);
     EXPECT_LE(w.f1, 1.0);
@@ -86,7 +88,9 @@ TEST(Kitchen, GroundTruthAgreesWithHandles) {
     ASSERT_GT(other, 0u) << s.name;
     EXPECT_LE(static_cast<double>(a.other_confirmed), 0.05 * static_cast<double>(other)) << s.name;
     const std::size_t confirmed = a.handle_confirmed + a.object_confirmed + a.other_confirmed;
-    if (confirmed > 0) EXPECT_GE(2 * (a.handle_confirmed + a.object_confirmed), confirmed) << s.name;
+    if (confirmed > 0) {
+      EXPECT_GE(2 * (a.handle_confirmed + a.object_confirmed), confirmed) << s.name;
+    }
   }
   EXPECT_GT(r.segmentations[0].agreement.handle_confirmed + r.segmentations[0].agreement.handle_refuted, 0u);
 }
