@@ -416,7 +416,7 @@ struct JobResult {
 
 // One validation run of one strategy on one scene.
 Result<JobResult> ValidationRun(const Setup& s, const Options& o, const Scene& sc, selection::Strategy strategy,
-                           int run, const std::vector<int>& checkpoints, OutcomeCache* cache, Actor* actor) {
+                                 int run, const std::vector<int>& checkpoints, OutcomeCache* cache, Actor* actor) {
   auto f = MakeFused(sc, s.robot);
   if (!f) return f.error();
   const int node = f->hierarchy().Find(kNode);

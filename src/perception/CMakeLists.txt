@@ -38,6 +38,7 @@ afford_add_test(perception_cloud_io_test SOURCES cloud_io_test.cc DEPS afford::p
                 LABELS perception)
 afford_add_test(perception_pipeline_test SOURCES pipeline_test.cc DEPS afford::perception
                 LABELS perception)
+afford_add_test(perception_labelled_test SOURCES labelled_test.cc DEPS afford::perception)
 afford_add_test(perception_metrics_test SOURCES metrics_test.cc DEPS afford::perception
                 LABELS perception)
 afford_add_test(perception_real_data_test SOURCES real_data_test.cc
