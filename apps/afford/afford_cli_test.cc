@@ -16,6 +16,7 @@
 #include <string>
 
 #include "afford/geometry/properties.h"
+#include "cli_test_util.h"
 #include "afford/hierarchy/engine.h"
 #include "afford/io/primitives_json.h"
 
@@ -24,30 +25,9 @@ namespace {
 
 const std::string kDemo = std::string(AFFORD_DATA_DIR) + "/scenes/demo_scene.json";
 
-// A path in the temporary folder, per process: ctest runs the cases of this
-// file as separate processes, side by side.
-std::string Tmp(const std::string& name) {
-  return ::testing::TempDir() + "afford_cli_" + std::to_string(::getpid()) + "_" + name;
-}
-
-struct CmdResult {
-  int code;
-  std::string out, err;
-};
-
-CmdResult Afford(const std::string& args) {
-  const std::string errfile = Tmp("afford_cli_stderr.txt");
-  const std::string cmd = std::string(AFFORD_BIN) + " " + args + " 2>" + errfile;
-  CmdResult r{};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errfile);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+using testing_cli::Afford;
+using testing_cli::CmdResult;
+using testing_cli::Tmp;
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const std::string path = Tmp(name);

@@ -11,29 +11,15 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_test_util.h"
+
 namespace afford {
 namespace {
 
-struct CmdResult {
-  int code;
-  std::string out, err;
-};
+using testing_cli::Afford;
+using testing_cli::CmdResult;
 
-CmdResult Afford(const std::string& args) {
-  const std::string errfile = ::testing::TempDir() + "afford_sim_cli_stderr.txt";
-  const std::string cmd = std::string(AFFORD_BIN) + " " + args + " 2>" + errfile;
-  CmdResult r{};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errfile);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
-
-std::string Temp(const std::string& name) { return ::testing::TempDir() + name; }
+std::string Temp(const std::string& name) { return testing_cli::Tmp(name); }
 
 void ExpectOneLineError(const CmdResult& r, const std::string& part) {
   EXPECT_NE(r.code, 0);

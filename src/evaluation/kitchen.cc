@@ -433,13 +433,11 @@ Result<JobResult> ValidationRun(const Setup& s, const Options& o, const Scene& s
   };
   record(0);
   for (int r = 0; r < o.rounds && next < checkpoints.size(); ++r) {
-    auto cand = selection::BuildPoseCandidates(*f, log, node, 0,
-                                               [&](std::size_t i, std::size_t j) { return skip[i][j] != 0; });
-    if (!cand) return cand.error();
-    if (cand->observed.size() >= cand->b.size()) break;  // nothing left to try
-    auto choice = selection::SelectNext(so, cand->View(), rng);
-    if (!choice) return choice.error();
-    const auto [pi, j] = cand->Locate(choice->index);
+    auto next = selection::ChoosePose(*f, log, node, 0,
+                                      [&](std::size_t i, std::size_t j) { return skip[i][j] != 0; }, so, rng);
+    if (!next) return next.error();
+    if (!next->found) break;  // nothing left to try
+    const std::size_t pi = next->primitive_index, j = next->pose;
     const PoseRef ref{static_cast<std::uint32_t>(pi), static_cast<std::uint32_t>(j)};
     const Eigen::Isometry3d X = f->sampling(pi).Pose(j);
     sim::Outcome outcome;

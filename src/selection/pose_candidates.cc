@@ -2,6 +2,7 @@
 #include "afford/selection/pose_candidates.h"
 
 #include <string>
+#include <tuple>
 
 namespace afford::selection {
 
@@ -67,6 +68,21 @@ Result<PoseCandidates> BuildPoseCandidates(const fusion::FusedScene& f, std::spa
       if (mark[j]) out.observed.push_back(base + j);
   }
   if (out.b.empty()) return Fail("no candidate poses");
+  return out;
+}
+
+Result<PoseChoice> ChoosePose(const fusion::FusedScene& f, std::span<const fusion::Observation> log, int node,
+                              int primitive_id, const std::function<bool(std::size_t, std::size_t)>& exclude,
+                              const Options& options, std::mt19937_64& rng) {
+  auto cand = BuildPoseCandidates(f, log, node, primitive_id, exclude);
+  if (!cand) return cand.error();
+  PoseChoice out;
+  if (cand->observed.size() >= cand->b.size()) return out;  // nothing left to try
+  auto choice = SelectNext(options, cand->View(), rng);
+  if (!choice) return choice.error();
+  out.found = true;
+  std::tie(out.primitive_index, out.pose) = cand->Locate(choice->index);
+  out.choice = std::move(*choice);
   return out;
 }
 

@@ -200,16 +200,14 @@ Result<std::vector<ValidationStep>> ValidationSession::Loop(const std::string& a
   }
   std::vector<ValidationStep> steps;
   for (int r = 0; r < rounds; ++r) {
-    auto cand = selection::BuildPoseCandidates(f, scene_->log, node, primitive_id,
-                                               [&](std::size_t i, std::size_t j) { return skip[i][j] != 0; });
-    if (!cand) return cand.error();
-    if (cand->observed.size() >= cand->b.size()) break;  // nothing left to try
-    auto choice = selection::SelectNext(so, cand->View(), rng);
-    if (!choice) return choice.error();
-    const auto [pi, j] = cand->Locate(choice->index);
+    auto next = selection::ChoosePose(f, scene_->log, node, primitive_id,
+                                      [&](std::size_t i, std::size_t j) { return skip[i][j] != 0; }, so, rng);
+    if (!next) return next.error();
+    if (!next->found) break;  // nothing left to try
+    const std::size_t pi = next->primitive_index, j = next->pose;
     auto st = Validate(affordance, f.primitive(pi).id, static_cast<long>(j));
     if (!st) return st.error();
-    st->why = choice->reason;
+    st->why = next->choice.reason;
     if (st->observation_id == 0) skip[pi][j] = 1;
     steps.push_back(std::move(*st));
   }

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <random>
 #include <span>
 #include <string>
 #include <utility>
@@ -39,5 +40,18 @@ struct PoseCandidates {
 Result<PoseCandidates> BuildPoseCandidates(const fusion::FusedScene& f, std::span<const fusion::Observation> log,
                                            int node, int primitive_id,
                                            const std::function<bool(std::size_t, std::size_t)>& exclude = {});
+
+// One step of a validation loop: the candidates as above, then the
+// strategy's choice among those not excluded. found = false (no error) when
+// every candidate is excluded or already validated.
+struct PoseChoice {
+  bool found = false;
+  std::size_t primitive_index = 0;  // scene primitive index
+  std::size_t pose = 0;             // pose index in its sampling
+  Choice choice;
+};
+Result<PoseChoice> ChoosePose(const fusion::FusedScene& f, std::span<const fusion::Observation> log, int node,
+                              int primitive_id, const std::function<bool(std::size_t, std::size_t)>& exclude,
+                              const Options& options, std::mt19937_64& rng);
 
 }  // namespace afford::selection
