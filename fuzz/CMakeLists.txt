@@ -122,7 +122,7 @@ afford_add_fuzz_target(world READERS world DEPS afford::sim)
 if(AFFORD_BUILD_TESTS AND NOT AFFORD_FUZZ)
   add_test(NAME cli_robustness_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_robustness_test.sh $<TARGET_FILE:afford>
-                   ${PROJECT_SOURCE_DIR} ${AFFORD_SHARED_DATA_DIR}/robustness)
+                   ${PROJECT_SOURCE_DIR} ${AFFORD_DATASETS_DEFAULT}/robustness)
   set_tests_properties(cli_robustness_test PROPERTIES LABELS fuzz TIMEOUT 600)
   if(AFFORD_SANITIZE)  # sanitizers reserve terabytes of address space
     set_tests_properties(cli_robustness_test PROPERTIES ENVIRONMENT

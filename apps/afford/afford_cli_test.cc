@@ -17,6 +17,7 @@
 
 #include "afford/geometry/properties.h"
 #include "cli_test_util.h"
+#include "core/test_datasets.h"
 #include "afford/hierarchy/engine.h"
 #include "afford/io/primitives_json.h"
 
@@ -361,7 +362,7 @@ TEST(Cli, HelpOnEveryCommand) {
 TEST(Cli, DetectPrintsNothingFromPclOrQhull) {
   std::vector<std::string> clouds = {std::string(AFFORD_DATA_DIR) + "/clouds/table_scene_mug_stereo_textured.pcd",
                                      std::string(AFFORD_DATA_DIR) + "/clouds/mosd_learn33.pcd"};
-  const std::string sim = std::string(AFFORD_SHARED_DATA_DIR) + "/sim/floor-objects.pcd";
+  const std::string sim = datasets::Dataset("sim") + "/floor-objects.pcd";
   if (std::filesystem::exists(sim)) clouds.push_back(sim);
   for (const auto& c : clouds) {
     const CmdResult r = Afford("detect " + c + " --robot armar3");

@@ -14,12 +14,14 @@
 #include <iterator>
 #include <map>
 
+#include "core/test_datasets.h"
+
 namespace afford::perception {
 namespace {
 
 namespace fs = std::filesystem;
 const fs::path kCorpus = fs::path(AFFORD_DATA_DIR).parent_path() / "fuzz" / "regressions";
-const fs::path kShared = fs::path(AFFORD_SHARED_DATA_DIR) / "robustness";
+const fs::path kShared = fs::path(datasets::Dataset("robustness"));
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kSanitized = true;
@@ -121,7 +123,7 @@ TEST(CloudRobustnessTest, KnownFilesGiveTheRightAnswer) {
 // The shared folder is the origin of the corpus: every file there must have
 // its byte-identical copy in the repository and behave the same.
 TEST(CloudRobustnessTest, SharedRobustnessFilesAreInTheCorpus) {
-  if (!fs::is_directory(kShared)) GTEST_SKIP() << kShared.string() << " not present";
+  AFFORD_REQUIRE_DATASET("robustness");
   Bound();
   auto bytes = [](const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
