@@ -1,6 +1,6 @@
 // afford/geometry/polygon.h — 2-D polygon helpers (vertices as Eigen 2-vectors,
 // any unit) shared by the primitives, sampling and the grasp-volume extents.
-// (perception/primitives.cc still has its own hull; see DECISIONS 17.)
+// (perception/primitives.cc still has its own hull; see DECISIONS 23.)
 #pragma once
 
 #include <Eigen/Core>
