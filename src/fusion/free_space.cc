@@ -44,6 +44,9 @@ struct FreeSpaceScan {
   int min_points;
   std::vector<std::uint32_t> near;
   std::vector<Eigen::Vector3f> obstacles;  // relative to the contact
+  // Per point: 0 not classified yet, 1 the target itself, 2 an obstacle. A
+  // point is near many contacts; its distance to the solid is computed once.
+  std::vector<std::uint8_t> kind;
 
   // Collects the obstacle points around contact c.
   void Gather(std::size_t c) {
@@ -51,9 +54,13 @@ struct FreeSpaceScan {
     obstacles.clear();
     const std::array<float, 3> q{s.cx[c], s.cy[c], s.cz[c]};
     pts.index_.Query(pts.x_, pts.y_, pts.z_, q, radius, &near);
+    if (kind.empty()) kind.assign(pts.size(), 0);
     for (std::uint32_t i : near) {
-      const Eigen::Vector3d w(pts.x_[i], pts.y_[i], pts.z_[i]);
-      if (geometry::SolidDistance(p, w) <= margin) continue;
+      if (kind[i] == 0) {
+        const Eigen::Vector3d w(pts.x_[i], pts.y_[i], pts.z_[i]);
+        kind[i] = geometry::SolidDistance(p, w) <= margin ? 1 : 2;
+      }
+      if (kind[i] == 1) continue;
       obstacles.emplace_back(pts.x_[i] - q[0], pts.y_[i] - q[1], pts.z_[i] - q[2]);
     }
   }
@@ -86,7 +93,7 @@ Result<FreeSpaceResult> CheckFreeSpace(const geometry::Primitive& p, const sampl
   };
   FreeSpaceScan scan{p, s, points,
                      float(robot.beta_B / 2), float(robot.beta_A / 2) + o.finger_width,
-                     -o.palm_depth, o.finger_depth, 0, margin, o.min_points, {}, {}};
+                     -o.palm_depth, o.finger_depth, 0, margin, o.min_points, {}, {}, {}};
   scan.radius = std::sqrt(scan.hx * scan.hx + scan.hy * scan.hy +
                           std::max(o.palm_depth, o.finger_depth) * std::max(o.palm_depth, o.finger_depth));
   FreeSpaceResult r;

@@ -223,6 +223,9 @@ class Program {
   // The programs.
   void Push(const ActionRequest& q);
   void Press(const ActionRequest& q, bool support);
+  // Flat-palm approach of hand 0 to the pose; false when that already
+  // decided the outcome (aborted, blocked, or nothing there: `nothing`).
+  bool PalmContact(const ActionRequest& q, const char* nothing, HandContact* c);
   void Hold(const ActionRequest& q, int target);
   void Lift(const ActionRequest& q, const std::vector<int>& hands, const std::vector<RigidPose>& X, int target);
   void Pull(const ActionRequest& q, int target);
@@ -240,12 +243,23 @@ class Program {
   Eigen::Vector3d force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
 
+bool Program::PalmContact(const ActionRequest& q, const char* nothing, HandContact* c) {
+  const Approach a = ApproachTo(0, q.X_WE, false, 0.01, c);
+  if (a == Approach::kAborted) return false;
+  if (a == Approach::kBlocked) {
+    Decide(Outcome::kInconclusive, "collision while approaching: " + Blocked(*c, q.X_WE));
+    return false;
+  }
+  if (a == Approach::kNothing) {
+    Decide(Outcome::kRefuted, nothing);
+    return false;
+  }
+  return true;
+}
+
 void Program::Push(const ActionRequest& q) {
   HandContact c;
-  const Approach a = ApproachTo(0, q.X_WE, false, 0.01, &c);
-  if (a == Approach::kAborted) return;
-  if (a == Approach::kBlocked) return Decide(Outcome::kInconclusive, "collision while approaching: " + Blocked(c, q.X_WE));
-  if (a == Approach::kNothing) return Decide(Outcome::kRefuted, "no surface at the pose to push");
+  if (!PalmContact(q, "no surface at the pose to push", &c)) return;
   Tracker tr;
   tr.Begin(w_, c.body, c.point);
   r_->limit = lim_.push_force;
@@ -270,10 +284,7 @@ void Program::Push(const ActionRequest& q) {
 
 void Program::Press(const ActionRequest& q, bool support) {
   HandContact c;
-  const Approach a = ApproachTo(0, q.X_WE, false, 0.01, &c);
-  if (a == Approach::kAborted) return;
-  if (a == Approach::kBlocked) return Decide(Outcome::kInconclusive, "collision while approaching: " + Blocked(c, q.X_WE));
-  if (a == Approach::kNothing) return Decide(Outcome::kRefuted, "no surface at the pose to press on");
+  if (!PalmContact(q, "no surface at the pose to press on", &c)) return;
   Tracker tr;
   tr.Begin(w_, c.body, c.point);
   const double force = support ? lim_.support_share * lim_.weight * kG : lim_.lean_force;

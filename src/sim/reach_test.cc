@@ -5,20 +5,15 @@
 #include <Eigen/Geometry>
 
 #include "afford/hierarchy/embodiment.h"
+#include "test_worlds.h"
 
 namespace afford::sim {
 namespace {
 
-RigidPose Facing(Eigen::Vector3d t, Eigen::Vector3d z) {
-  RigidPose X;
-  z.normalize();
-  Eigen::Vector3d y = std::fabs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
-  y = (y - y.dot(z) * z).normalized();
-  X.R.col(0) = y.cross(z);
-  X.R.col(1) = y;
-  X.R.col(2) = z;
-  X.t = t;
-  return X;
+// A pose at t approaching along z, palm axis as vertical as z allows.
+RigidPose Facing(const Eigen::Vector3d& t, const Eigen::Vector3d& z) {
+  return test_worlds::PoseAt(t, z, std::fabs(z.normalized().z()) < 0.9 ? Eigen::Vector3d::UnitZ()
+                                                                        : Eigen::Vector3d::UnitX());
 }
 
 TEST(Reach, Armar3DrawerHandles) {
