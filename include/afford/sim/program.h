@@ -1,0 +1,137 @@
+// afford/sim/program.h — control programs of the simulated hands built from a
+// small vocabulary of phases (SPEC §12; docs/OAC.md): what an OAC's execution
+// program (E of an OAC) is run by. Plain data in, plain data out.
+//
+// Phases (each acts on the hands listed in Phase::hands, all of the
+// program's hands when empty; several hands move together):
+//   approach  place the hand `distance` before its pose along the pose's
+//             grasp direction z (SPEC §3) and move straight to the pose until
+//             the hand touches something (fingers open, or a flat palm when
+//             fingers = false). Fails when the hand meets something more than
+//             ActionOptions::reach_tolerance before the pose ("blocked") or
+//             finds nothing within 1 cm beyond it.
+//   contact   press along z until the wrist force along z reaches `force`
+//             (N) or the hand has moved `distance`; fails when the force is
+//             not reached.
+//   close     close the fingers; fails unless both fingers touch the target
+//             body on opposed sides (the body met along z at the first pose).
+//   open      open the fingers (the hand stays where it is).
+//   move      move the hands' targets `distance` (m) along `direction`
+//             (below) over distance / ActionOptions::act_speed; stops and
+//             fails when a wrist force exceeds `force` (N, 0 = no limit).
+//             When the phase follows a close, it also fails when the target
+//             slips out of the hand.
+//   rotate    rotate the hands `angle` (rad) about ProgramRequest::axis
+//             through ProgramRequest::center; force limit as move.
+//   hold      keep the hands still for `duration` s.
+//   release   open the fingers and wait ActionOptions::settle_time.
+//   retreat   move the hands `distance` back along −z of their current
+//             frame, then park them (they take no further part).
+// Directions of move: grasp (+z of the hand's pose), back (−z), up (world
+// +z), down (world −z), forward (the robot base's +x, horizontal), aside
+// (the robot base's y, towards the side of the target centre away from the
+// base's x axis; +y when the centre is on it), vector (Phase::vector, W).
+//
+// After the last phase (or the first that fails) the hands are parked; the
+// world keeps the program's effect unless ProgramRequest::keep_effect is
+// false (then it is restored exactly).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "afford/core/result.h"
+#include "afford/hierarchy/embodiment.h"
+#include "afford/sim/actions.h"
+#include "afford/sim/hands.h"
+#include "afford/sim/world.h"
+
+namespace afford::sim {
+
+enum class PhaseType { kApproach, kContact, kClose, kOpen, kMove, kRotate, kHold, kRelease, kRetreat };
+std::string_view ToString(PhaseType p);  // "approach", "contact", ...
+// Error: "phase 'grab' is not in the vocabulary (approach, contact, close,
+// open, move, rotate, hold, release, retreat)".
+Result<PhaseType> PhaseTypeFromString(std::string_view s);
+
+enum class Direction { kGrasp, kBack, kUp, kDown, kForward, kAside, kVector };
+std::string_view ToString(Direction d);  // "grasp", "back", "up", "down", "forward", "aside", "vector"
+Result<Direction> DirectionFromString(std::string_view s);
+
+struct Phase {
+  PhaseType type = PhaseType::kApproach;
+  std::vector<int> hands;          // hand indices (0, 1); empty = every hand of the request
+  bool fingers = true;             // approach: fingers open (true) or flat palm (false)
+  double distance = 0;             // approach, contact, move, retreat (m, ≥ 0)
+  double force = 0;                // contact: press force; move, rotate: limit (N, 0 = none)
+  double angle = 0;                // rotate (rad, signed)
+  double duration = 0;             // hold (s)
+  Direction direction = Direction::kGrasp;  // move
+  Eigen::Vector3d vector = Eigen::Vector3d::Zero();  // move with Direction::kVector (W, unit)
+};
+
+struct ProgramRequest {
+  std::vector<RigidPose> poses;    // one end-effector pose per hand (1 or 2), W
+  std::vector<Phase> phases;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // rotate: unit axis, W
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // rotate: a point on the axis; aside: the target centre
+  RigidPose base;                  // robot base X_WB (forward, aside)
+  bool keep_effect = true;         // leave the world as the program left it
+};
+
+// One executed phase.
+struct PhaseLog {
+  PhaseType type = PhaseType::kApproach;
+  bool ok = false;
+  std::string note;                // one line, e.g. "pipe rose 20.0 cm"
+  double sim_time = 0;             // s of simulated time in this phase
+};
+
+struct ProgramResult {
+  bool completed = false;          // every phase ran to its end
+  int failed_phase = -1;           // index of the phase that failed, −1 none
+  std::string reason;              // one line ("" when completed)
+  bool unstable = false;           // the simulation went unstable / timed out (inconclusive)
+  std::string target;              // body met along z at the first pose ("" none, "world")
+  int target_body = -1;
+  std::vector<std::string> touched;  // world bodies the hands touched
+  std::vector<std::string> moved;    // bodies that moved > 1 mm or 0.01 rad
+  double max_force = 0;            // largest filtered wrist force (N)
+  // The target body (−1: none): final displacement of its origin and
+  // rotation from the program's start; the largest rise of its origin
+  // during the program; the summed absolute change of its own hinge/slide
+  // joints (m or rad; drawers, doors, valves).
+  double displacement = 0, rotation = 0, max_rise = 0, joint = 0;
+  bool grasped = false;            // after the last close: both fingers on the target
+  bool contact = false;            // at the end of the last phase before retreat: the palm touches the target
+  std::vector<PhaseLog> phases;
+  double sim_time = 0;
+  int steps = 0;
+  double wall_ms = 0;
+  std::string ToJson() const;      // one JSON object (provenance)
+};
+
+// Runs programs in one World compiled with HandsMjcf(robot); shares the
+// motion toolkit of the validation actions (actions.h).
+class ProgramRunner {
+ public:
+  // Errors: hands missing, invalid options.
+  static Result<ProgramRunner> Create(World* world, const hierarchy::Embodiment& robot,
+                                      const ActionOptions& options = {});
+  // Errors (nothing simulated): no phases, a pose count that is not 1 or 2
+  // or exceeds the hands, a phase naming a hand the request has not, a
+  // negative distance/duration, a non-unit vector.
+  Result<ProgramResult> Run(const ProgramRequest& request);
+
+ private:
+  ProgramRunner(World* w, Hands h, hierarchy::ActionLimits l, ActionOptions o)
+      : world_(w), hands_(std::move(h)), limits_(l), options_(o) {}
+  World* world_;
+  Hands hands_;
+  hierarchy::ActionLimits limits_;
+  ActionOptions options_;
+};
+
+}  // namespace afford::sim
