@@ -17,5 +17,10 @@ int EvalTable42(int argc, char** argv);       // afford eval table42    (cmd_eva
 int EvalCeilings(int argc, char** argv);      // afford eval ceilings   (cmd_eval_ceilings.cc)
 int SimCapture(int argc, char** argv);        // afford sim capture     (cmd_sim_capture.cc)
 int SimValidate(int argc, char** argv);       // afford sim validate    (cmd_sim_validate.cc)
+int OacList(int argc, char** argv);           // afford oac list        (cmd_oac.cc)
+int OacPropose(int argc, char** argv);        // afford oac propose     (cmd_oac.cc)
+int OacRun(int argc, char** argv);            // afford oac run         (cmd_oac.cc)
+int OacPddl(int argc, char** argv);           // afford oac pddl        (cmd_oac.cc)
+int OacStats(int argc, char** argv);          // afford oac stats       (cmd_oac.cc)
 
 }  // namespace afford::cmd

@@ -43,6 +43,12 @@ constexpr Command kCommands[] = {
      "simulated depth frames of an MJCF world, labelled"},
     {"sim", "validate", afford::cmd::SimValidate,
      "run validation actions in a simulated world into the memory"},
+    {"oac", "list", afford::cmd::OacList, "the OAC library (data/oacs and --oacs files)"},
+    {"oac", "propose", afford::cmd::OacPropose,
+     "applicable OACs per primitive with their best poses from the fused belief, and why"},
+    {"oac", "run", afford::cmd::OacRun, "execute an OAC in a simulated world; the outcome becomes evidence"},
+    {"oac", "pddl", afford::cmd::OacPddl, "the OAC library and a scene as a PDDL domain and problem"},
+    {"oac", "stats", afford::cmd::OacStats, "attempts and successes of each OAC, from the memory"},
 };
 
 void PrintHelp() {

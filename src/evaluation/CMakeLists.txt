@@ -17,5 +17,5 @@ afford_add_benchmark(synthetic_benchmark SOURCES synthetic_benchmark.cc DEPS aff
 # selection together (include/afford/evaluation/kitchen.h). Its own library so
 # that the synthetic evaluation does not link the simulator.
 afford_add_library(evaluation_kitchen SOURCES kitchen.cc
-  DEPS afford::evaluation afford::sim_actions afford::perception afford::fusion afford::selection_scene)
+  DEPS afford::evaluation afford::sim_validate afford::perception afford::fusion afford::selection_scene)
 afford_add_test(kitchen_test SOURCES kitchen_test.cc DEPS afford::evaluation_kitchen LABELS sim)

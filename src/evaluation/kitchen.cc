@@ -26,6 +26,7 @@
 #include "afford/sim/camera.h"
 #include "afford/sim/hands.h"
 #include "afford/sim/reach.h"
+#include "afford/sim/validate.h"
 #include "afford/sim/world.h"
 
 namespace afford::evaluation::kitchen {
@@ -36,15 +37,7 @@ constexpr const char* kNode = "G-Prismatic";
 
 double Ms(Clock::time_point a) { return std::chrono::duration<double, std::milli>(Clock::now() - a).count(); }
 
-sim::RigidPose Rigid(const Eigen::Isometry3d& X) { return {X.rotation(), X.translation()}; }
 
-fusion::Pose PoseOf(const Eigen::Isometry3d& X) {
-  const Eigen::Quaterniond q(X.rotation());
-  fusion::Pose p;
-  for (int k = 0; k < 3; ++k) p.t[k] = static_cast<float>(X.translation()[k]);
-  p.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
-  return p;
-}
 
 // A pose of a scene: primitive index and pose index in its sampling.
 struct PoseRef {
@@ -92,7 +85,7 @@ struct Actor {
   Result<sim::ActionResult> Grasp(const Eigen::Isometry3d& X) {
     sim::ActionRequest q;
     q.type = sim::ActionType::kGrasp;
-    q.X_WE = Rigid(X);
+    q.X_WE = sim::RigidPose::FromIsometry(X);
     return runner->Run(q);
   }
 };
@@ -137,7 +130,7 @@ void ChooseSample(const fusion::FusedScene& f, int node, const sim::Reach& reach
     s->skip[i].assign(smp.size(), 1);
     s->summary.poses += smp.size();
     for (std::size_t j = 0; typed && fld && j < smp.size(); ++j) {
-      if (!reach.Check(Rigid(smp.Pose(j))).reachable) continue;
+      if (!reach.Check(sim::RigidPose::FromIsometry(smp.Pose(j))).reachable) continue;
       s->skip[i][j] = 0;
       ++s->summary.candidates;
       const double e = fld->b[j] + 0.5 * (1.0 - fld->b[j] - fld->d[j]);
@@ -451,7 +444,7 @@ Result<JobResult> ValidationRun(const Setup& s, const Options& o, const Scene& s
     if (outcome == sim::Outcome::kInconclusive) {
       skip[pi][j] = 1;
     } else {
-      fusion::Observation ob = fusion::Selective(kNode, f->primitive(pi).id, PoseOf(X),
+      fusion::Observation ob = fusion::Selective(kNode, f->primitive(pi).id, sim::ObservationPose(sim::RigidPose::FromIsometry(X)),
                                                  outcome == sim::Outcome::kConfirmed, o.eta);
       ob.source = fusion::Source::kValidation;
       ob.action = "validate-grasp";

@@ -10,22 +10,16 @@
 #include "afford/selection/pose_candidates.h"
 
 namespace afford::sim {
-namespace {
 
-RigidPose FromIsometry(const Eigen::Isometry3d& X) {
-  RigidPose r;
-  r.R = X.rotation();
-  r.t = X.translation();
-  return r;
-}
-
-fusion::Pose ToPose(const RigidPose& X) {
+fusion::Pose ObservationPose(const RigidPose& X) {
   const Eigen::Quaterniond q(X.R);
   fusion::Pose p;
   p.t = {static_cast<float>(X.t.x()), static_cast<float>(X.t.y()), static_cast<float>(X.t.z())};
   p.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())};
   return p;
 }
+
+namespace {
 
 nlohmann::json PoseJson(const RigidPose& X) {
   const Eigen::Quaterniond q(X.R);
@@ -44,39 +38,73 @@ Result<std::string> ResolveWorld(const std::string& w) {
 
 Status ValidationOptions::Validate() const {
   if (!(eta >= 0 && eta <= 1)) return Fail("eta: expected a number in [0, 1], got ", eta);
+  if (best < 1) return Fail("best: expected a count >= 1, got ", best);
   return action.Validate();
 }
+
+ValidationSession::ValidationSession(ValidationSession&&) noexcept = default;
+ValidationSession& ValidationSession::operator=(ValidationSession&&) noexcept = default;
+ValidationSession::~ValidationSession() = default;
 
 Result<ValidationSession> ValidationSession::Open(memory::Memory* memory, std::int64_t scene_id,
                                                   const std::string& world, const ValidationOptions& options) {
   if (auto s = options.Validate(); !s) return s.error();
   auto path = ResolveWorld(world);
   if (!path) return path.error();
+  auto record = memory->Scene(scene_id);
+  if (!record) return record.error();
+  auto robot = hierarchy::LoadEmbodiment(record->robot);
+  if (!robot) return robot.error();
+  HandOptions ho = options.action.hands;
+  ho.hands = 2;
+  auto w = World::Load(*path, HandsMjcf(*robot, ho));
+  if (!w) return w.error();
+  auto owned = std::make_unique<World>(std::move(*w));
+  auto s = OpenOn(memory, scene_id, owned.get(), *path, options);
+  if (!s) return s.error();
+  s->owned_world_ = std::move(owned);
+  return s;
+}
+
+Result<ValidationSession> ValidationSession::Open(memory::Memory* memory, std::int64_t scene_id, World* world,
+                                                  std::string world_path, const ValidationOptions& options) {
+  if (auto s = options.Validate(); !s) return s.error();
+  return OpenOn(memory, scene_id, world, std::move(world_path), options);
+}
+
+Result<ValidationSession> ValidationSession::OpenOn(memory::Memory* memory, std::int64_t scene_id, World* world,
+                                                    std::string world_path, const ValidationOptions& options) {
   fusion::FusedScene::Options fo;
   fo.evaluation.bimanual = true;
+  fo.evaluation.best = options.best;
   auto loaded = memory::LoadScene(*memory, scene_id, fo);
   if (!loaded) return loaded.error();
   auto robot = hierarchy::LoadEmbodiment(loaded->record.robot);
   if (!robot) return robot.error();
   ActionOptions ao = options.action;
   ao.hands.hands = 2;
-  auto w = World::Load(*path, HandsMjcf(*robot, ao.hands));
-  if (!w) return w.error();
   ValidationSession s;
   s.memory_ = memory;
   s.scene_id_ = scene_id;
-  s.world_path_ = *path;
+  s.world_path_ = std::move(world_path);
   s.options_ = options;
   s.options_.action = ao;
   s.robot_ = *robot;
   s.scene_ = std::make_unique<memory::LoadedScene>(std::move(*loaded));
-  s.world_ = std::make_unique<World>(std::move(*w));
-  auto runner = ActionRunner::Create(s.world_.get(), s.robot_, ao);
+  s.world_ = world;
+  auto runner = ActionRunner::Create(s.world_, s.robot_, ao);
   if (!runner) return runner.error();
   s.runner_ = std::make_unique<ActionRunner>(std::move(*runner));
   s.reach_ = std::make_unique<Reach>(s.robot_.reach, s.world_->RobotBase());
   return s;
 }
+
+void ValidationSession::SetBase(const RigidPose& X_WB) {
+  world_->SetRobotBase(X_WB);
+  reach_->SetBase(X_WB);
+}
+
+void ValidationSession::SetLimits(const hierarchy::ActionLimits& limits) { runner_->set_limits(limits); }
 
 Status ValidationSession::CheckPose(int node, int primitive_id, long pose, long pose2, std::size_t* prim) const {
   const fusion::FusedScene& f = scene_->fused;
@@ -94,27 +122,45 @@ Status ValidationSession::CheckPose(int node, int primitive_id, long pose, long 
 
 Result<ValidationStep> ValidationSession::Validate(const std::string& affordance, int primitive_id, long pose,
                                                    long pose2) {
+  const fusion::FusedScene& f = scene_->fused;
+  const int node = f.hierarchy().Find(affordance);
+  if (node < 0) return Fail("affordance '", affordance, "' is not a node of the hierarchy");
+  std::size_t pi = 0;
+  if (auto s = CheckPose(node, primitive_id, pose, pose2, &pi); !s) return s.error();
+  const auto& s = f.sampling(pi);
+  const RigidPose X = RigidPose::FromIsometry(s.Pose(static_cast<std::size_t>(pose)));
+  const RigidPose X2 = pose2 >= 0 ? RigidPose::FromIsometry(s.Pose(static_cast<std::size_t>(pose2))) : RigidPose{};
+  auto st = ValidateAt(affordance, primitive_id, X, pose2 >= 0 ? &X2 : nullptr, static_cast<std::size_t>(pose));
+  if (st) st->pose2 = pose2;
+  return st;
+}
+
+Result<ValidationStep> ValidationSession::ValidateAt(const std::string& affordance, int primitive_id,
+                                                     const RigidPose& X_WE, const RigidPose* X_WE2, std::size_t pose,
+                                                     const std::string& action_name) {
   fusion::FusedScene& f = scene_->fused;
   const int node = f.hierarchy().Find(affordance);
   if (node < 0) return Fail("affordance '", affordance, "' is not a node of the hierarchy");
   auto type = ActionForAffordance(affordance);
   if (!type) return type.error();
-  std::size_t pi = 0;
-  if (auto s = CheckPose(node, primitive_id, pose, pose2, &pi); !s) return s.error();
+  const int i = f.PrimitiveIndex(primitive_id);
+  if (i < 0) return Fail("primitive ", primitive_id, " is not in scene ", scene_id_);
+  const auto pi = static_cast<std::size_t>(i);
+  const bool pair = f.hierarchy().nodes()[static_cast<std::size_t>(node)].level == hierarchy::Level::kPair;
+  if (pair != (X_WE2 != nullptr)) return Fail(affordance, pair ? " needs a pose pair" : " takes one pose");
+  if (pose >= f.sampling(pi).size()) return Fail("pose ", pose, " is not a pose of primitive ", primitive_id);
   if (auto s = CheckPrimitiveType(*type, f.primitive(pi)); !s) return s.error();
 
   ValidationStep st;
   st.affordance = affordance;
   st.primitive_id = primitive_id;
-  st.pose = static_cast<std::size_t>(pose);
-  st.pose2 = pose2;
-  const auto& s = f.sampling(pi);
-  st.X_WE = FromIsometry(s.Pose(st.pose));
-  if (pose2 >= 0) st.X_WE2 = FromIsometry(s.Pose(static_cast<std::size_t>(pose2)));
-  st.reach = pose2 >= 0 ? reach_->Check(st.X_WE, st.X_WE2) : reach_->Check(st.X_WE);
+  st.pose = pose;
+  st.X_WE = X_WE;
+  if (X_WE2) st.X_WE2 = *X_WE2;
+  st.reach = X_WE2 ? reach_->Check(st.X_WE, st.X_WE2) : reach_->Check(st.X_WE);
   if (!st.reach.reachable)
-    return Fail("pose ", pose, pose2 >= 0 ? " / " + std::to_string(pose2) : std::string(), " of primitive ",
-                primitive_id, " is unreachable from the robot base: ", st.reach.reason);
+    return Fail("the pose", X_WE2 ? " pair" : "", " on primitive ", primitive_id,
+                " is unreachable from the robot base: ", st.reach.reason);
 
   ActionRequest q;
   q.type = *type;
@@ -131,48 +177,63 @@ Result<ValidationStep> ValidationSession::Validate(const std::string& affordance
   details["affordance"] = affordance;
   details["primitive"] = primitive_id;
   details["pose"] = pose;
-  if (pose2 >= 0) details["pose2"] = pose2;
   details["world"] = world_path_;
   details["robot"] = robot_.name;
   details["base"] = PoseJson(world_->RobotBase());
   details["hand_pose"] = PoseJson(st.X_WE);
+  if (X_WE2) details["hand_pose2"] = PoseJson(st.X_WE2);
   memory::ActionRecord a;
   a.scene_id = scene_id_;
-  a.name = "validate-" + std::string(ToString(*type));
+  a.name = action_name.empty() ? "validate-" + std::string(ToString(*type)) : action_name;
   a.outcome = std::string(ToString(st.result.outcome));
   a.details = details.dump();
-  auto aid = memory_->AddAction(a);
-  if (!aid) return aid.error();
-  st.action_id = *aid;
 
   const belief::Field* fld = f.Field(node, pi);
   if (fld) {
     st.b_before = st.b_after = fld->b[st.pose];
     st.d_before = st.d_after = fld->d[st.pose];
   }
-  if (st.result.outcome == Outcome::kInconclusive) return st;
-  fusion::Observation o = fusion::Selective(affordance, primitive_id, ToPose(st.X_WE),
+  fusion::Observation o = fusion::Selective(affordance, primitive_id, ObservationPose(st.X_WE),
                                             st.result.outcome == Outcome::kConfirmed, options_.eta);
-  if (pose2 >= 0) {
+  if (X_WE2) {
     o.kind = fusion::ObservationKind::kSelectivePair;
-    o.pose2 = ToPose(st.X_WE2);
+    o.pose2 = ObservationPose(st.X_WE2);
   }
   o.source = fusion::Source::kValidation;
-  o.action = a.name;
-  o.action_id = st.action_id;
-  auto oid = memory_->AddObservation(scene_id_, o);
-  if (!oid) return oid.error();
-  st.observation_id = *oid;
-  auto stored = memory_->GetObservation(*oid);  // fuse exactly what the log holds
-  if (!stored) return stored.error();
-  if (auto fr = f.Add(*stored); !fr) return fr.error();
-  scene_->log.push_back(*stored);
-  f.Refresh();
+  const bool evidence = st.result.outcome != Outcome::kInconclusive;
+  auto ids = Record(a, evidence ? &o : nullptr);
+  if (!ids) return ids.error();
+  st.action_id = ids->first;
+  st.observation_id = ids->second;
   if ((fld = f.Field(node, pi))) {
     st.b_after = fld->b[st.pose];
     st.d_after = fld->d[st.pose];
   }
   return st;
+}
+
+Result<std::pair<std::int64_t, std::int64_t>> ValidationSession::Record(memory::ActionRecord action,
+                                                                        const fusion::Observation* o) {
+  action.scene_id = scene_id_;
+  if (o) {  // validate before anything is written
+    fusion::Observation probe = *o;
+    probe.action = action.name;
+    if (auto s = scene_->fused.Check(probe); !s) return s.error();
+  }
+  auto aid = memory_->AddAction(action);
+  if (!aid) return aid.error();
+  if (!o) return std::pair<std::int64_t, std::int64_t>{*aid, 0};
+  fusion::Observation obs = *o;
+  obs.action = action.name;
+  obs.action_id = *aid;
+  auto oid = memory_->AddObservation(scene_id_, obs);
+  if (!oid) return oid.error();
+  auto stored = memory_->GetObservation(*oid);  // fuse exactly what the log holds
+  if (!stored) return stored.error();
+  if (auto fr = scene_->fused.Add(*stored); !fr) return fr.error();
+  scene_->log.push_back(*stored);
+  scene_->fused.Refresh();
+  return std::pair<std::int64_t, std::int64_t>{*aid, *oid};
 }
 
 Result<std::vector<ValidationStep>> ValidationSession::Loop(const std::string& affordance, int primitive_id,
@@ -196,7 +257,7 @@ Result<std::vector<ValidationStep>> ValidationSession::Loop(const std::string& a
     const bool typed = CheckPrimitiveType(*ActionForAffordance(affordance), f.primitive(i)).ok();
     skip[i].assign(s.size(), 0);
     for (std::size_t j = 0; j < s.size(); ++j)
-      skip[i][j] = !typed || !reach_->Check(FromIsometry(s.Pose(j))).reachable;
+      skip[i][j] = !typed || !reach_->Check(RigidPose::FromIsometry(s.Pose(j))).reachable;
   }
   std::vector<ValidationStep> steps;
   for (int r = 0; r < rounds; ++r) {

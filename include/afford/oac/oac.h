@@ -21,6 +21,8 @@
 #include <vector>
 
 #include "afford/core/result.h"
+#include "afford/geometry/primitive.h"
+#include "afford/hierarchy/embodiment.h"
 #include "afford/hierarchy/hierarchy.h"
 #include "afford/sim/program.h"
 
@@ -42,6 +44,9 @@ struct Condition {
 struct Parameter {
   std::string name;
   double value = 0, min = 0, max = 0;  // default and inclusive range
+  // Validation OACs: "value": "robot" takes the robot file's action limit of
+  // this name (hierarchy::ActionLimits); an override replaces it.
+  bool from_robot = false;
   std::string unit;                    // "m", "rad", "N", "s", "" ...
   std::string description;
 };
@@ -79,12 +84,23 @@ struct Oac {
   std::string evidence;             // node the outcome is evidence for ("" = `affordance`; "none" = no evidence)
   std::string source;               // file it came from
   const Parameter* FindParameter(std::string_view name) const;
+  bool Has(sim::PhaseType t) const;  // the program has a phase of this type
+  // Parameter values: defaults (not the robot's), then `overrides`.
   // The program with parameters bound: defaults, then `overrides` (each must
   // name a parameter and lie in its range). Error e.g. "push-away:
   // parameter distance = 2 is outside [0.05, 0.6] m".
   Result<std::vector<sim::Phase>> Bind(const std::map<std::string, double>& overrides) const;
   Result<std::map<std::string, double>> Values(const std::map<std::string, double>& overrides) const;
 };
+
+// Whether primitive p can take the OAC: a validation OAC's action its type
+// (sim::CheckPrimitiveType), an execution OAC with a rotate phase an axis
+// (not a sphere). Error: one line why not.
+Status CheckPrimitive(const Oac& o, const geometry::Primitive& p);
+
+// The action limit of that name (validation OACs' parameters), or nullptr.
+double* ActionLimit(hierarchy::ActionLimits& limits, std::string_view name);
+bool IsActionLimit(std::string_view name);
 
 // Parses one afford.oac/1 object. Every affordance must be a node of `h`,
 // every phase in the vocabulary, every default inside its range, every

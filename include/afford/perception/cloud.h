@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +37,7 @@ struct RigidPose {
   RigidPose operator*(const RigidPose& o) const { return {R * o.R, R * o.t + t}; }
   RigidPose inverse() const { return {R.transpose(), -(R.transpose() * t)}; }
   bool IsIdentity() const { return R.isIdentity(0) && t.isZero(0); }
+  static RigidPose FromIsometry(const Eigen::Isometry3d& X) { return {X.rotation(), X.translation()}; }
 };
 
 // |x|, |y|, |z| above this (metres, in W) make a point invalid on load.

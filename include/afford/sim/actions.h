@@ -130,6 +130,7 @@ class ActionRunner {
   Result<ActionResult> Run(const ActionRequest& request);
   Hands& hands() { return hands_; }
   const hierarchy::ActionLimits& limits() const { return limits_; }
+  void set_limits(const hierarchy::ActionLimits& l) { limits_ = l; }
 
  private:
   ActionRunner(World* w, Hands h, hierarchy::ActionLimits l, ActionOptions o)

@@ -36,9 +36,14 @@ namespace afford::sim {
 // bundled world DIR/worlds/x.xml)".
 Result<std::string> ResolveWorld(const std::string& path_or_name);
 
+// An end-effector pose as an observation stores it (float position and a
+// unit quaternion w, x, y, z).
+fusion::Pose ObservationPose(const RigidPose& X);
+
 struct ValidationOptions {
   float eta = fusion::kEtaValidation;  // certainty of each validation observation
   bool keep_effect = false;            // leave the world as each action left it
+  int best = 50;                       // best poses / pairs kept per node (pair proposals)
   ActionOptions action;
   Status Validate() const;
 };
@@ -64,6 +69,32 @@ class ValidationSession {
   // and the world (its robot's hands compiled in, robot from the scene).
   static Result<ValidationSession> Open(memory::Memory* memory, std::int64_t scene_id, const std::string& world,
                                         const ValidationOptions& options = {});
+  // The same on a borrowed world (compiled with HandsMjcf(robot, 2 hands);
+  // it must outlive the session): a strategy keeps one world across scenes,
+  // so what its actions did stays done. `world_path` is for provenance.
+  static Result<ValidationSession> Open(memory::Memory* memory, std::int64_t scene_id, World* world,
+                                        std::string world_path, const ValidationOptions& options = {});
+  ValidationSession(ValidationSession&&) noexcept;
+  ValidationSession& operator=(ValidationSession&&) noexcept;
+  ~ValidationSession();
+
+  // Moves the robot base: reachability and the world's head views follow.
+  void SetBase(const RigidPose& X_WB);
+  // Limits of the validation actions (default: the robot's "actions").
+  void SetLimits(const hierarchy::ActionLimits& limits);
+  const hierarchy::Embodiment& robot() const { return robot_; }
+
+  // Validation at explicit poses (a pilot's adjusted pose): the action runs
+  // at X_WE (pair: and X_WE2); the observation is stored at those poses; b, d
+  // before and after are read at sample `pose` (the nearest sample). The
+  // action row is named `action_name` ("" = "validate-<action>").
+  Result<ValidationStep> ValidateAt(const std::string& affordance, int primitive_id, const RigidPose& X_WE,
+                                    const RigidPose* X_WE2, std::size_t pose, const std::string& action_name = "");
+
+  // Stores an action row and (when `o` is given) its observation, linked to
+  // it, and fuses the observation into the belief. Returns (action id,
+  // observation id or 0). The one path by which actions enter the memory.
+  Result<std::pair<std::int64_t, std::int64_t>> Record(memory::ActionRecord action, const fusion::Observation* o);
 
   // Validates `affordance` at pose `pose` (pair affordances: and `pose2`) of
   // primitive `primitive_id`.
@@ -77,19 +108,25 @@ class ValidationSession {
                                            const selection::Options& strategy, std::uint64_t seed);
 
   const memory::LoadedScene& scene() const { return *scene_; }
+  std::int64_t scene_id() const { return scene_id_; }
+  const std::string& world_path() const { return world_path_; }
   World& world() { return *world_; }
+  ActionRunner& runner() { return *runner_; }
   const Reach& reach() const { return *reach_; }
 
  private:
   ValidationSession() = default;
   Status CheckPose(int node, int primitive_id, long pose, long pose2, std::size_t* prim) const;
+  static Result<ValidationSession> OpenOn(memory::Memory* memory, std::int64_t scene_id, World* world,
+                                          std::string world_path, const ValidationOptions& options);
   memory::Memory* memory_ = nullptr;
   std::int64_t scene_id_ = 0;
   std::string world_path_;
   ValidationOptions options_;
   hierarchy::Embodiment robot_;
   std::unique_ptr<memory::LoadedScene> scene_;
-  std::unique_ptr<World> world_;
+  std::unique_ptr<World> owned_world_;  // Open(path): the session's own world
+  World* world_ = nullptr;
   std::unique_ptr<ActionRunner> runner_;
   std::unique_ptr<Reach> reach_;
 };
