@@ -17,18 +17,23 @@ afford_add_benchmark(sim_camera_benchmark SOURCES camera_benchmark.cc DEPS affor
 afford_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS afford::sim LABELS sim)
 afford_add_test(sim_perception_test SOURCES perception_test.cc DEPS afford::sim afford::hierarchy LABELS sim)
 
-# The hands, reachability and the validation actions (docs/ACTIONS.md).
+# The hands, reachability, the validation actions and the programs of OACs
+# (docs/ACTIONS.md).
 afford_add_library(sim_actions
   SOURCES
     hands.cc
     reach.cc
+    motion.cc
     actions.cc
+    program.cc
   DEPS afford::sim afford::hierarchy afford::geometry nlohmann_json::nlohmann_json)
 afford_add_test(sim_actions_test SOURCES actions_test.cc DEPS afford::sim_actions LABELS sim)
 afford_add_test(sim_reach_test SOURCES reach_test.cc DEPS afford::sim_actions LABELS sim)
+afford_add_test(sim_program_test SOURCES program_test.cc DEPS afford::sim_actions LABELS sim)
 
 # Validation in simulation into the memory (afford sim validate).
 afford_add_library(sim_validate SOURCES validate.cc
   DEPS afford::sim_actions afford::memory afford::selection_scene nlohmann_json::nlohmann_json)
 afford_add_test(sim_validate_test SOURCES validate_test.cc DEPS afford::sim_validate LABELS sim)
 afford_add_benchmark(sim_actions_benchmark SOURCES actions_benchmark.cc DEPS afford::sim_actions)
+afford_add_benchmark(sim_program_benchmark SOURCES program_benchmark.cc DEPS afford::sim_actions)

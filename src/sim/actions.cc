@@ -1,5 +1,6 @@
 // The validation actions of actions.h: one control program per action on the
-// hands of hands.h, with a shared toolkit (approach, grasp, guarded motion).
+// hands of hands.h, on the motion toolkit of motion.h (approach, grasp,
+// guarded motion; shared with the programs of program.cc).
 #include "afford/sim/actions.h"
 
 #include <mujoco/mujoco.h>
@@ -9,12 +10,16 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
-#include <set>
 
 #include <nlohmann/json.hpp>
 
+#include "motion.h"
+
 namespace afford::sim {
 namespace {
+
+using internal::Motion;
+using internal::Tracker;
 
 constexpr double kG = 9.81;
 const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();
@@ -31,193 +36,32 @@ constexpr Entry kActions[] = {
     {ActionType::kSupport, "support", "Support"}, {ActionType::kLean, "lean", "Lean"},
     {ActionType::kBiLift, "bi-lift", "Bi-Lift"},  {ActionType::kBiTurn, "bi-turn", "Bi-Turn"}};
 
-double Angle(const Eigen::Matrix3d& R) {
-  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
-}
-
-// A material point of a body: where it was when tracking began, where it is.
-struct Tracker {
-  World* w = nullptr;
-  int body = 0;
-  Eigen::Vector3d local, start;
-  Eigen::Matrix3d R0;
-  void Begin(World* world, int b, const Eigen::Vector3d& p_W) {
-    w = world;
-    body = b;
-    const RigidPose X = w->BodyPose(b);
-    local = X.inverse() * p_W;
-    start = p_W;
-    R0 = X.R;
-  }
-  Eigen::Vector3d Now() const { return w->BodyPose(body) * local; }
-  Eigen::Vector3d Delta() const { return Now() - start; }
-  double Rotation() const { return Angle(R0.transpose() * w->BodyPose(body).R); }
-};
-
-// One run of one action: the shared toolkit and the per-action programs.
+// One run of one action: the per-action programs on the motion toolkit.
 class Program {
  public:
   Program(World* w, Hands* h, const hierarchy::ActionLimits& l, const ActionOptions& o, ActionResult* r)
-      : w_(w), h_(h), lim_(l), opt_(o), r_(r), dt_(w->model()->opt.timestep), t0_(w->data()->time) {}
+      : w_(w), h_(h), lim_(l), opt_(o), r_(r), m_(w, h, l, o, o.max_time) {
+    m_.on_abort = [this](const std::string& why) { Decide(Outcome::kInconclusive, why); };
+  }
 
   void Run(const ActionRequest& q);
 
  private:
-  enum class Approach { kTouched, kBlocked, kNothing, kAborted };
+  using Approach = Motion::Approach;
 
-  // One simulation step with the bookkeeping; false: unstable or out of time.
-  bool Step() {
-    w_->Step();
-    ++r_->steps;
-    const mjData* d = w_->data();
-    for (int k = 0; k < w_->model()->nv; ++k)
-      if (!std::isfinite(d->qacc[k])) return Abort("simulation unstable (non-finite acceleration)");
-    if (d->warning[mjWARN_BADQACC].number > 0) return Abort("simulation unstable (bad acceleration)");
-    if (d->time - t0_ > opt_.max_time) return Abort("timed out");
-    // Wrist force low-passed (time constant force_filter), as a sensor's filter.
-    const double alpha = dt_ / (opt_.force_filter + dt_);
-    for (int i = 0; i < h_->count(); ++i) {
-      if (h_->Parked(i)) continue;
-      h_->Contacts(i, &cs_);
-      Eigen::Vector3d f = Eigen::Vector3d::Zero();
-      for (const auto& c : cs_) {
-        touched_.insert(c.body);
-        f += c.force;
-      }
-      force_[i] += alpha * (f - force_[i]);
-      r_->max_force = std::max(r_->max_force, force_[i].norm());
-    }
-    return true;
-  }
-  bool Abort(const std::string& why) {
-    aborted_ = true;
-    Decide(Outcome::kInconclusive, why);
-    return false;
-  }
   void Decide(Outcome o, const std::string& why) {
     if (decided_) return;
     decided_ = true;
     r_->outcome = o;
     r_->reason = why;
   }
-  // Filtered wrist force of the world on hand i (W).
-  Eigen::Vector3d Force(int i) const { return force_[static_cast<std::size_t>(i)]; }
-  std::string BodyName(int b) const {
-    const std::string& n = w_->bodies()[static_cast<std::size_t>(b)].name;
-    return b == 0 ? "world" : (n.empty() ? "body" + std::to_string(b) : n);
-  }
-  int Steps(double seconds) const { return std::max(1, static_cast<int>(std::ceil(seconds / dt_))); }
-
-  // Body met along the grasp direction at X (ray from 5 cm before it), −1 none.
-  int TargetAt(const RigidPose& X) const {
-    const Eigen::Vector3d z = X.R.col(2), p = X.t - 0.05 * z;
-    int geom = -1;
-    const mjtNum dist = mj_ray(w_->model(), w_->data(), p.data(), z.data(), nullptr, 1, -1, &geom);
-    if (geom < 0 || dist < 0 || dist > 0.05 + opt_.reach_tolerance + 0.01) return -1;
-    return w_->model()->geom_bodyid[geom];
-  }
-
-  // Straight approach of hand i to X from approach_distance before it, up to
-  // `overshoot` beyond. *first: the first contact (kTouched, kBlocked).
-  Approach ApproachTo(int i, const RigidPose& X, bool fingers, double overshoot, HandContact* first) {
-    const Eigen::Vector3d z = X.R.col(2);
-    RigidPose start = X;
-    start.t -= lim_.approach_distance * z;
-    h_->SetFingersActive(i, fingers);
-    h_->Place(i, start);
-    force_[i].setZero();
-    const double travel = lim_.approach_distance + overshoot;
-    const int n = Steps(travel / opt_.approach_speed);
-    for (int k = 0; k <= n; ++k) {
-      RigidPose T = start;
-      T.t += travel * std::min(1.0, double(k) / n) * z;
-      h_->SetTarget(i, T);
-      if (k > 0 && !Step()) return Approach::kAborted;
-      if (k == 0) w_->Forward();
-      h_->Contacts(i, &cs_);
-      Eigen::Vector3d f = Eigen::Vector3d::Zero();
-      for (const auto& c : cs_) f += c.force;
-      if (cs_.empty() || (k > 0 && f.norm() < opt_.touch_force)) continue;
-      *first = *std::max_element(cs_.begin(), cs_.end(), [](const HandContact& a, const HandContact& b) {
-        return a.force.norm() < b.force.norm();
-      });
-      const double progress = (h_->Pose(i).t - X.t).dot(z);
-      const bool palm = first->part == 0;
-      HoldHere(i);
-      return (progress < -opt_.reach_tolerance || (!palm && fingers)) ? Approach::kBlocked : Approach::kTouched;
-    }
-    HoldHere(i);
-    return Approach::kNothing;
-  }
-  void HoldHere(int i) { h_->SetTarget(i, h_->Pose(i)); }
-  std::string Blocked(const HandContact& c, const RigidPose& X) const {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " %.1f cm before the pose", 100 * (X.t - c.point).dot(X.R.col(2)));
-    return BodyName(c.body) + buf;
-  }
-
-  // Moves the targets of `hands` along path(i, s), s from 0 to 1 over
-  // `seconds`, then holds settle_time. stop() is checked every step; returns
-  // false when it fired or the run aborted.
-  bool Move(const std::vector<int>& hands, const std::function<RigidPose(int, double)>& path, double seconds,
-            const std::function<bool()>& stop) {
-    const int n = Steps(seconds), settle = Steps(opt_.settle_time);
-    for (int k = 1; k <= n + settle; ++k) {
-      for (int i : hands) h_->SetTarget(i, path(i, std::min(1.0, double(k) / n)));
-      if (!Step() || stop()) return false;
-    }
-    return true;
-  }
-
   // Approach with open fingers and close them at X on `target`. False with
   // the outcome decided (refuted: the hand does not fit / no opposed surfaces).
   bool Grasp(int i, const RigidPose& X, int target) {
-    HandContact c;
-    const Approach a = ApproachTo(i, X, true, 0.005, &c);
-    if (a == Approach::kAborted) return false;
-    if (a == Approach::kBlocked) {
-      Decide(Outcome::kRefuted, "the open hand does not fit: it meets " + Blocked(c, X));
-      return false;
-    }
-    // Release the palm's press (the hand stops where it touched, 2 mm back).
-    RigidPose back = h_->Pose(i);
-    back.t -= 0.002 * X.R.col(2);
-    h_->SetTarget(i, back);
-    h_->CloseFingers(i, true);
-    for (int k = Steps(opt_.close_time); k > 0; --k)
-      if (!Step()) return false;
-    return CheckFingers(i, X, target);
-  }
-  bool CheckFingers(int i, const RigidPose& X, int target) {
-    h_->Contacts(i, &cs_);
-    const Eigen::Vector3d y = h_->Pose(i).R.col(1);
-    for (int f = 1; f <= 2; ++f) {
-      bool on_target = false, opposed = false;
-      for (const auto& c : cs_) {
-        if (c.part != f) continue;
-        if (c.body != target) {
-          Decide(Outcome::kRefuted, "closing the fingers meets " + BodyName(c.body) + ", not " + BodyName(target));
-          return false;
-        }
-        on_target = true;
-        opposed = opposed || c.normal.dot(f == 1 ? y : Eigen::Vector3d(-y)) > 0.3;
-      }
-      if (!on_target || !opposed) {
-        Decide(Outcome::kRefuted, std::string("no opposed surfaces: finger ") + char('0' + f) +
-                                      (on_target ? " touches no opposed side" : " closes on nothing"));
-        return false;
-      }
-    }
-    return true;
-  }
-  bool Holding(int i, int target) {
-    h_->Contacts(i, &cs_);
-    bool f1 = false, f2 = false;
-    for (const auto& c : cs_) {
-      f1 = f1 || (c.part == 1 && c.body == target);
-      f2 = f2 || (c.part == 2 && c.body == target);
-    }
-    return f1 && f2;
+    std::string why;
+    if (m_.Grasp(i, X, &why) && m_.CheckFingers(i, target, &why)) return true;
+    if (!why.empty()) Decide(Outcome::kRefuted, why);
+    return false;
   }
 
   // The programs.
@@ -236,18 +80,16 @@ class Program {
   const hierarchy::ActionLimits& lim_;
   const ActionOptions& opt_;
   ActionResult* r_;
-  double dt_, t0_;
-  bool aborted_ = false, decided_ = false;
+  Motion m_;
+  bool decided_ = false;
   std::vector<HandContact> cs_;
-  std::set<int> touched_;
-  Eigen::Vector3d force_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
 
 bool Program::PalmContact(const ActionRequest& q, const char* nothing, HandContact* c) {
-  const Approach a = ApproachTo(0, q.X_WE, false, 0.01, c);
+  const Approach a = m_.ApproachTo(0, q.X_WE, lim_.approach_distance, false, 0.01, c);
   if (a == Approach::kAborted) return false;
   if (a == Approach::kBlocked) {
-    Decide(Outcome::kInconclusive, "collision while approaching: " + Blocked(*c, q.X_WE));
+    Decide(Outcome::kInconclusive, "collision while approaching: " + m_.Blocked(*c, q.X_WE));
     return false;
   }
   if (a == Approach::kNothing) {
@@ -267,16 +109,16 @@ void Program::Push(const ActionRequest& q) {
   const RigidPose from = h_->Pose(0);
   const double travel = lim_.push_distance + 0.1;
   bool reached = false;
-  Move({0}, [&](int, double s) { RigidPose T = from; T.t += s * travel * z; return T; }, travel / opt_.act_speed,
+  m_.Move({0}, [&](int, double s) { RigidPose T = from; T.t += s * travel * z; return T; }, travel / opt_.act_speed,
        [&] {
          r_->displacement = tr.Delta().norm();
-         reached = -Force(0).dot(z) >= lim_.push_force;
+         reached = -m_.Force(0).dot(z) >= lim_.push_force;
          return r_->displacement >= lim_.push_distance || reached;
        });
-  if (aborted_) return;
+  if (m_.aborted()) return;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s moved %.1f cm at up to %.0f N (F_max %.0f N)", BodyName(c.body).c_str(),
-                100 * r_->displacement, r_->max_force, lim_.push_force);
+  std::snprintf(buf, sizeof buf, "%s moved %.1f cm at up to %.0f N (F_max %.0f N)", m_.BodyName(c.body).c_str(),
+                100 * r_->displacement, m_.max_force(), lim_.push_force);
   if (r_->displacement >= lim_.push_distance) return Decide(Outcome::kConfirmed, buf);
   if (reached) return Decide(Outcome::kRefuted, buf);
   Decide(Outcome::kInconclusive, std::string("neither moved nor reached F_max: ") + buf);
@@ -293,12 +135,12 @@ void Program::Press(const ActionRequest& q, bool support) {
   const RigidPose from = h_->Pose(0);
   const double travel = lim_.support_yield + 0.05;
   bool reached = false;
-  Move({0}, [&](int, double s) { RigidPose T = from; T.t += s * travel * z; return T; }, travel / opt_.act_speed,
-       [&] { return reached = -Force(0).dot(z) >= force; });
-  if (aborted_) return;
+  m_.Move({0}, [&](int, double s) { RigidPose T = from; T.t += s * travel * z; return T; }, travel / opt_.act_speed,
+       [&] { return reached = -m_.Force(0).dot(z) >= force; });
+  if (m_.aborted()) return;
   if (reached)
-    for (int k = Steps(opt_.settle_time); k > 0; --k)
-      if (!Step()) return;
+    for (int k = m_.Steps(opt_.settle_time); k > 0; --k)
+      if (!m_.Step()) return;
   h_->Contacts(0, &cs_);
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
   for (const auto& k : cs_)
@@ -309,8 +151,8 @@ void Program::Press(const ActionRequest& q, bool support) {
   const double up = std::acos(std::clamp(r_->normal.dot(kUp), -1.0, 1.0));
   const double off = support ? up : std::fabs(up - M_PI / 2);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s yields %.1f mm at %.0f N (need %.0f N), normal %.0f deg from %s", BodyName(c.body).c_str(),
-                1000 * r_->yield, -Force(0).dot(z), force, off * 180 / M_PI, support ? "up" : "horizontal");
+  std::snprintf(buf, sizeof buf, "%s yields %.1f mm at %.0f N (need %.0f N), normal %.0f deg from %s", m_.BodyName(c.body).c_str(),
+                1000 * r_->yield, -m_.Force(0).dot(z), force, off * 180 / M_PI, support ? "up" : "horizontal");
   const bool ok = reached && r_->yield < lim_.support_yield && off <= lim_.normal_tolerance;
   Decide(ok ? Outcome::kConfirmed : Outcome::kRefuted, buf);
 }
@@ -322,16 +164,16 @@ void Program::Hold(const ActionRequest& q, int target) {
   r_->limit = lim_.hold_pull;
   const double back = 0.03;
   bool resisted = false;
-  Move({0}, [&](int, double s) { RigidPose T = from; T.t -= s * back * z; return T; }, back / opt_.act_speed,
-       [&] { return (resisted = Force(0).dot(z) >= lim_.hold_pull) || !Holding(0, target); });
-  if (aborted_) return;
+  m_.Move({0}, [&](int, double s) { RigidPose T = from; T.t -= s * back * z; return T; }, back / opt_.act_speed,
+       [&] { return (resisted = m_.Force(0).dot(z) >= lim_.hold_pull) || !m_.Holding(0, target); });
+  if (m_.aborted()) return;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "both fingers on %s; pulled back with %.1f N (test %.0f N)", BodyName(target).c_str(),
-                std::max(0.0, Force(0).dot(z)), lim_.hold_pull);
-  if (!Holding(0, target)) return Decide(Outcome::kRefuted, BodyName(target) + " slipped out of the hand under the pull");
+  std::snprintf(buf, sizeof buf, "both fingers on %s; pulled back with %.1f N (test %.0f N)", m_.BodyName(target).c_str(),
+                std::max(0.0, m_.Force(0).dot(z)), lim_.hold_pull);
+  if (!m_.Holding(0, target)) return Decide(Outcome::kRefuted, m_.BodyName(target) + " slipped out of the hand under the pull");
   // Hold = G-Prismatic ∧ Fixed: what follows the hand without resisting is no hold.
   if (q.type == ActionType::kHold && !resisted)
-    return Decide(Outcome::kRefuted, BodyName(target) + " follows the hand: graspable, but nothing to hold on to");
+    return Decide(Outcome::kRefuted, m_.BodyName(target) + " follows the hand: graspable, but nothing to hold on to");
   Decide(Outcome::kConfirmed, buf);
 }
 
@@ -347,18 +189,18 @@ void Program::Lift(const ActionRequest& q, const std::vector<int>& hands, const 
   for (int i : hands) from.push_back(h_->Pose(i));
   bool heavy = false;
   double tare = 0;  // the wrist sensor is zeroed after the grasp
-  for (int i : hands) tare -= Force(i).dot(kUp);
-  Move(hands, [&](int i, double s) { RigidPose T = from[static_cast<std::size_t>(i)]; T.t += s * lim_.lift_height * kUp; return T; },
+  for (int i : hands) tare -= m_.Force(i).dot(kUp);
+  m_.Move(hands, [&](int i, double s) { RigidPose T = from[static_cast<std::size_t>(i)]; T.t += s * lim_.lift_height * kUp; return T; },
        lim_.lift_height / opt_.act_speed, [&] {
          double down = -tare;
-         for (int i : hands) down -= Force(i).dot(kUp);
+         for (int i : hands) down -= m_.Force(i).dot(kUp);
          return heavy = down > payload;
        });
-  if (aborted_) return;
+  if (m_.aborted()) return;
   r_->displacement = tr.Delta().dot(kUp);
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s rose %.1f cm of %.1f cm, wrist force up to %.0f N (payload %.0f N)",
-                BodyName(target).c_str(), 100 * r_->displacement, 100 * lim_.lift_height, r_->max_force, payload);
+                m_.BodyName(target).c_str(), 100 * r_->displacement, 100 * lim_.lift_height, m_.max_force(), payload);
   if (heavy) return Decide(Outcome::kRefuted, std::string("heavier than the payload: ") + buf);
   Decide(r_->displacement >= lim_.lift_height / 2 ? Outcome::kConfirmed : Outcome::kRefuted, buf);
 }
@@ -371,14 +213,14 @@ void Program::Pull(const ActionRequest& q, int target) {
   const RigidPose from = h_->Pose(0);
   r_->limit = lim_.pull_force;
   bool reached = false;
-  Move({0}, [&](int, double s) { RigidPose T = from; T.t -= s * lim_.pull_distance * z; return T; },
-       lim_.pull_distance / opt_.act_speed, [&] { return reached = Force(0).dot(z) >= lim_.pull_force; });
-  if (aborted_) return;
+  m_.Move({0}, [&](int, double s) { RigidPose T = from; T.t -= s * lim_.pull_distance * z; return T; },
+       lim_.pull_distance / opt_.act_speed, [&] { return reached = m_.Force(0).dot(z) >= lim_.pull_force; });
+  if (m_.aborted()) return;
   r_->displacement = -tr.Delta().dot(z);
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s followed %.1f cm of %.1f cm at up to %.0f N (F_max %.0f N)", BodyName(target).c_str(),
-                100 * r_->displacement, 100 * lim_.pull_distance, r_->max_force, lim_.pull_force);
-  const bool ok = !reached && r_->displacement >= lim_.pull_distance / 2 && Holding(0, target);
+  std::snprintf(buf, sizeof buf, "%s followed %.1f cm of %.1f cm at up to %.0f N (F_max %.0f N)", m_.BodyName(target).c_str(),
+                100 * r_->displacement, 100 * lim_.pull_distance, m_.max_force(), lim_.pull_force);
+  const bool ok = !reached && r_->displacement >= lim_.pull_distance / 2 && m_.Holding(0, target);
   Decide(ok ? Outcome::kConfirmed : Outcome::kRefuted, buf);
 }
 
@@ -393,7 +235,7 @@ void Program::Turn(const ActionRequest& q, const std::vector<int>& hands, const 
   std::vector<RigidPose> from;
   for (int i : hands) from.push_back(h_->Pose(i));
   bool reached = false;
-  Move(hands,
+  m_.Move(hands,
        [&](int i, double s) {
          const Eigen::Matrix3d Rz = Eigen::AngleAxisd(s * lim_.turn_angle, axis).toRotationMatrix();
          RigidPose T = from[static_cast<std::size_t>(i)];
@@ -402,26 +244,26 @@ void Program::Turn(const ActionRequest& q, const std::vector<int>& hands, const 
          return T;
        },
        lim_.turn_angle / opt_.turn_speed, [&] {
-         for (int i : hands) reached = reached || Force(i).norm() >= lim_.turn_force;
+         for (int i : hands) reached = reached || m_.Force(i).norm() >= lim_.turn_force;
          return reached;
        });
-  if (aborted_) return;
+  if (m_.aborted()) return;
   r_->rotation = tr.Rotation();
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s turned %.1f deg of %.1f deg at up to %.0f N (F_max %.0f N)", BodyName(target).c_str(),
-                r_->rotation * 180 / M_PI, lim_.turn_angle * 180 / M_PI, r_->max_force, lim_.turn_force);
+  std::snprintf(buf, sizeof buf, "%s turned %.1f deg of %.1f deg at up to %.0f N (F_max %.0f N)", m_.BodyName(target).c_str(),
+                r_->rotation * 180 / M_PI, lim_.turn_angle * 180 / M_PI, m_.max_force(), lim_.turn_force);
   Decide(r_->rotation >= lim_.turn_angle / 2 ? Outcome::kConfirmed : Outcome::kRefuted, buf);
 }
 
 void Program::Run(const ActionRequest& q) {
-  const int target = TargetAt(q.X_WE);
-  const int target2 = IsBimanual(q.type) ? TargetAt(q.X_WE2) : target;
-  r_->target = target < 0 ? "" : BodyName(target);
+  const int target = m_.TargetAt(q.X_WE);
+  const int target2 = IsBimanual(q.type) ? m_.TargetAt(q.X_WE2) : target;
+  r_->target = target < 0 ? "" : m_.BodyName(target);
   const bool grasps = q.type != ActionType::kPush && q.type != ActionType::kSupport && q.type != ActionType::kLean;
   if (grasps && (target < 0 || target2 < 0)) {
     Decide(Outcome::kRefuted, "no opposed surfaces: nothing within 3 cm of the pose along its grasp direction");
   } else if (grasps && target != target2) {
-    Decide(Outcome::kRefuted, "the two poses are on different bodies (" + BodyName(target) + ", " + BodyName(target2) + ")");
+    Decide(Outcome::kRefuted, "the two poses are on different bodies (" + m_.BodyName(target) + ", " + m_.BodyName(target2) + ")");
   } else {
     switch (q.type) {
       case ActionType::kPush: Push(q); break;
@@ -436,8 +278,10 @@ void Program::Run(const ActionRequest& q) {
       case ActionType::kBiTurn: Turn(q, {0, 1}, {q.X_WE, q.X_WE2}, target); break;
     }
   }
-  for (int b : touched_) r_->touched.push_back(BodyName(b));
-  r_->sim_time = w_->data()->time - t0_;
+  for (int b : m_.touched()) r_->touched.push_back(m_.BodyName(b));
+  r_->steps = m_.steps();
+  r_->max_force = m_.max_force();
+  r_->sim_time = m_.elapsed();
 }
 
 }  // namespace
@@ -511,16 +355,11 @@ Result<ActionResult> ActionRunner::Run(const ActionRequest& request) {
     return Fail(ToString(request.type), " needs two hands; the world was compiled with one");
   const auto t0 = std::chrono::steady_clock::now();
   const Snapshot before = world_->Save();
-  std::vector<RigidPose> poses;
-  for (const auto& b : world_->bodies()) poses.push_back(world_->BodyPose(b.id));
+  const std::vector<RigidPose> poses = internal::BodyPoses(*world_);
   ActionResult r;
   r.type = request.type;
   Program(world_, &hands_, limits_, options_, &r).Run(request);
-  for (const auto& b : world_->bodies()) {
-    if (b.id == 0 || b.own) continue;
-    const RigidPose X = world_->BodyPose(b.id), &X0 = poses[static_cast<std::size_t>(b.id)];
-    if ((X.t - X0.t).norm() > 1e-3 || Angle(X0.R.transpose() * X.R) > 0.01) r.moved.push_back(b.name);
-  }
+  r.moved = internal::MovedBodies(*world_, poses);
   if (request.keep_effect) {
     for (int i = 0; i < hands_.count(); ++i) hands_.Park(i);
     world_->Forward();

@@ -2,39 +2,58 @@
 // small vocabulary of phases (SPEC §12; docs/OAC.md): what an OAC's execution
 // program (E of an OAC) is run by. Plain data in, plain data out.
 //
-// Phases (each acts on the hands listed in Phase::hands, all of the
-// program's hands when empty; several hands move together):
-//   approach  place the hand `distance` before its pose along the pose's
-//             grasp direction z (SPEC §3) and move straight to the pose until
-//             the hand touches something (fingers open, or a flat palm when
-//             fingers = false). Fails when the hand meets something more than
-//             ActionOptions::reach_tolerance before the pose ("blocked") or
-//             finds nothing within 1 cm beyond it.
-//   contact   press along z until the wrist force along z reaches `force`
-//             (N) or the hand has moved `distance`; fails when the force is
-//             not reached.
-//   close     close the fingers; fails unless both fingers touch the target
-//             body on opposed sides (the body met along z at the first pose).
-//   open      open the fingers (the hand stays where it is).
+// Phases (each acts on the hands listed in Phase::hands; when empty, on
+// every hand of the request that has not retreated; several hands move
+// together in contact, close, open, move, rotate, hold, release, retreat;
+// approach takes them one after the other):
+//   approach  place the hand `distance` (0: ActionLimits::approach_distance)
+//             before its pose along the pose's grasp direction z (SPEC §3)
+//             and move straight to the pose at approach_speed until the hand
+//             touches something (> touch_force; fingers open, or a flat palm
+//             when fingers = false). Fails when the hand meets something more
+//             than ActionOptions::reach_tolerance before the pose, or a
+//             finger first when fingers are open ("blocked",
+//             ProgramResult::blocked), or finds nothing within 1 cm beyond it.
+//   contact   press along z at act_speed until the filtered wrist force along
+//             z reaches `force` (N, > 0) or the hand has moved `distance`
+//             (0: approach_distance); fails when the force is not reached.
+//   close     back the palm 2 mm off its press and close the fingers
+//             (close_time); fails unless both fingers of every hand touch the
+//             target body (the body met along z at the first pose) on opposed
+//             sides. From then on the hand holds the target.
+//   open      open the fingers (close_time; the hand stays where it is).
 //   move      move the hands' targets `distance` (m) along `direction`
-//             (below) over distance / ActionOptions::act_speed; stops and
-//             fails when a wrist force exceeds `force` (N, 0 = no limit).
-//             When the phase follows a close, it also fails when the target
-//             slips out of the hand.
-//   rotate    rotate the hands `angle` (rad) about ProgramRequest::axis
-//             through ProgramRequest::center; force limit as move.
-//   hold      keep the hands still for `duration` s.
-//   release   open the fingers and wait ActionOptions::settle_time.
-//   retreat   move the hands `distance` back along −z of their current
-//             frame, then park them (they take no further part).
-// Directions of move: grasp (+z of the hand's pose), back (−z), up (world
-// +z), down (world −z), forward (the robot base's +x, horizontal), aside
-// (the robot base's y, towards the side of the target centre away from the
+//             (below) over distance / ActionOptions::act_speed, then
+//             settle_time; stops and fails when the norm of a hand's
+//             filtered wrist force exceeds `force` (N, 0 = no limit; a held
+//             object's weight counts). A hand that holds the target (after a
+//             close) also fails the phase when both its fingers no longer
+//             touch it ("slipped out of the hand").
+//   rotate    rotate the hands `angle` (rad, signed, right-handed) about
+//             ProgramRequest::axis through ProgramRequest::center over
+//             |angle| / turn_speed; force limit and slip check as move.
+//   hold      keep the hands still for `duration` s (slip check as move).
+//   release   open the fingers and wait (close_time + settle_time).
+//   retreat   move the hands `distance` (0: approach_distance) back along −z
+//             of their current frame at approach_speed, then park them (they
+//             take no further part).
+// Directions of move: grasp (+z of the hand's current frame: the pose's z
+// unless a rotate turned it), back (−z), up (world +z), down (world −z),
+// forward (the robot base's +x, made horizontal), aside (the robot base's y
+// made horizontal, towards the side of ProgramRequest::center away from the
 // base's x axis; +y when the centre is on it), vector (Phase::vector, W).
+//
+// Failure reasons are one line naming the phase by its index (0-based, as
+// failed_phase and the OAC file's program[k]) and type:
+// "phase 3 move: pipe slipped out of the hand after 4.2 cm (...)".
+// Unstable simulation or a run past the time budget end the program with
+// unstable = true. Time budget (simulated s): the sum of the phases' nominal
+// durations (the times above; approach (distance + 1 cm) / approach_speed per
+// hand) plus ActionOptions::max_time as a margin.
 //
 // After the last phase (or the first that fails) the hands are parked; the
 // world keeps the program's effect unless ProgramRequest::keep_effect is
-// false (then it is restored exactly).
+// false (then it is restored exactly: World::Save/Restore).
 #pragma once
 
 #include <Eigen/Core>
@@ -94,6 +113,7 @@ struct ProgramResult {
   int failed_phase = -1;           // index of the phase that failed, −1 none
   std::string reason;              // one line ("" when completed)
   bool unstable = false;           // the simulation went unstable / timed out (inconclusive)
+  bool blocked = false;            // an approach was blocked before its pose (nothing tried there)
   std::string target;              // body met along z at the first pose ("" none, "world")
   int target_body = -1;
   std::vector<std::string> touched;  // world bodies the hands touched
@@ -101,11 +121,13 @@ struct ProgramResult {
   double max_force = 0;            // largest filtered wrist force (N)
   // The target body (−1: none): final displacement of its origin and
   // rotation from the program's start; the largest rise of its origin
-  // during the program; the summed absolute change of its own hinge/slide
-  // joints (m or rad; drawers, doors, valves).
+  // during the program (≥ 0); the summed absolute change (final − start)
+  // of its own hinge/slide joints — those of the body it is welded to
+  // (MuJoCo body_weldid: a handle without joints moves with its drawer's or
+  // door's joint) — in m or rad (drawers, doors, valves).
   double displacement = 0, rotation = 0, max_rise = 0, joint = 0;
   bool grasped = false;            // after the last close: both fingers on the target
-  bool contact = false;            // at the end of the last phase before retreat: the palm touches the target
+  bool contact = false;            // at the end of the last phase that is not a retreat: a hand (palm or finger) touches the target
   std::vector<PhaseLog> phases;
   double sim_time = 0;
   int steps = 0;
@@ -122,10 +144,15 @@ class ProgramRunner {
                                       const ActionOptions& options = {});
   // Errors (nothing simulated): no phases, a pose count that is not 1 or 2
   // or exceeds the hands, a phase naming a hand the request has not, a
-  // negative distance/duration, a non-unit vector.
+  // negative distance/force/duration, a contact without force, a non-unit
+  // vector (move) or axis (rotate), a phase on a hand before its approach
+  // or after its retreat. E.g. "program: phase 2 move: distance: expected a
+  // number >= 0, got -0.1".
   Result<ProgramResult> Run(const ProgramRequest& request);
+  Hands& hands() { return hands_; }
 
  private:
+  double Budget(const ProgramRequest& request) const;  // simulated s (above)
   ProgramRunner(World* w, Hands h, hierarchy::ActionLimits l, ActionOptions o)
       : world_(w), hands_(std::move(h)), limits_(l), options_(o) {}
   World* world_;
