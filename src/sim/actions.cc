@@ -278,10 +278,7 @@ void Program::Run(const ActionRequest& q) {
       case ActionType::kBiTurn: Turn(q, {0, 1}, {q.X_WE, q.X_WE2}, target); break;
     }
   }
-  for (int b : m_.touched()) r_->touched.push_back(m_.BodyName(b));
-  r_->steps = m_.steps();
-  r_->max_force = m_.max_force();
-  r_->sim_time = m_.elapsed();
+  m_.Report(r_);
 }
 
 }  // namespace

@@ -57,15 +57,22 @@ class Motion {
   // forces, max force); false: unstable or out of time (aborted()).
   bool Step();
   bool aborted() const { return aborted_; }
-  int steps() const { return steps_; }
   double max_force() const { return max_force_; }
   double elapsed() const;  // simulated seconds since construction
-  const std::set<int>& touched() const { return touched_; }
   // Filtered wrist force of the world on hand i (W).
   Eigen::Vector3d Force(int i) const { return force_[static_cast<std::size_t>(i)]; }
   void ResetForce(int i) { force_[static_cast<std::size_t>(i)].setZero(); }
   std::string BodyName(int b) const;
   int Steps(double seconds) const;
+  // Copies the bookkeeping into an ActionResult or ProgramResult: touched
+  // (names), max_force, steps, sim_time.
+  template <class R>
+  void Report(R* r) const {
+    for (int b : touched_) r->touched.push_back(BodyName(b));
+    r->max_force = max_force_;
+    r->steps = steps_;
+    r->sim_time = elapsed();
+  }
 
   // Body met along the grasp direction at X (ray from 5 cm before it), −1 none.
   int TargetAt(const RigidPose& X) const;

@@ -156,6 +156,18 @@ class Interpreter {
     note_ = std::move(why);
     return false;
   }
+  // The phase's log line `summary`; on failure after the reason in note_.
+  bool Finish(bool ok, const std::string& summary) {
+    if (!ok) return Fail(note_ + " (" + summary + ")");
+    note_ = summary;
+    return true;
+  }
+  // The hands' targets now (indexed by hand; others default).
+  std::vector<RigidPose> Targets(const std::vector<int>& hands) const {
+    std::vector<RigidPose> T(2);
+    for (int i : hands) T[static_cast<std::size_t>(i)] = h_->Target(i);
+    return T;
+  }
   Eigen::Vector3d DirectionOf(const Phase& p, int i) const;
   bool Touching();  // a hand that has not retreated touches the target
   std::string Target() const { return m_.BodyName(target_); }
@@ -219,9 +231,9 @@ bool Interpreter::Approach(const Phase& p, const std::vector<int>& hands) {
 
 bool Interpreter::Contact(const Phase& p, const std::vector<int>& hands) {
   const double travel = OrDefault(p.distance, lim_);
-  std::vector<RigidPose> from(2), frozen(2);
+  const std::vector<RigidPose> from = Targets(hands);
+  std::vector<RigidPose> frozen(2);
   std::vector<bool> reached(2, false);
-  for (int i : hands) from[static_cast<std::size_t>(i)] = h_->Target(i);
   auto pressing = [&](int i) { return -m_.Force(i).dot(from[static_cast<std::size_t>(i)].R.col(2)); };
   m_.Move(hands,
           [&](int i, double s) {
@@ -312,12 +324,9 @@ bool Interpreter::Guarded(const std::vector<int>& hands, const std::function<Rig
 }
 
 bool Interpreter::MoveAlong(const Phase& p, const std::vector<int>& hands) {
-  std::vector<RigidPose> from(2);
+  const std::vector<RigidPose> from = Targets(hands);
   std::vector<Eigen::Vector3d> dir(2);
-  for (int i : hands) {
-    from[static_cast<std::size_t>(i)] = h_->Target(i);
-    dir[static_cast<std::size_t>(i)] = DirectionOf(p, i);
-  }
+  for (int i : hands) dir[static_cast<std::size_t>(i)] = DirectionOf(p, i);
   const int i0 = hands[0];
   const Eigen::Vector3d d0 = dir[static_cast<std::size_t>(i0)];
   Tracker tr;
@@ -336,14 +345,11 @@ bool Interpreter::MoveAlong(const Phase& p, const std::vector<int>& hands) {
   std::snprintf(buf, sizeof buf, "%s moved %s along %s (hand %.1f cm), wrist force %.0f N",
                 target_ < 0 ? "nothing" : Target().c_str(), Cm(target_ < 0 ? 0 : tr.Delta().dot(d0)).c_str(),
                 std::string(ToString(p.direction)).c_str(), hand(), m_.Force(i0).norm());
-  if (!ok) return Fail(note_ + " (" + buf + ")");
-  note_ = buf;
-  return true;
+  return Finish(ok, buf);
 }
 
 bool Interpreter::Rotate(const Phase& p, const std::vector<int>& hands) {
-  std::vector<RigidPose> from(2);
-  for (int i : hands) from[static_cast<std::size_t>(i)] = h_->Target(i);
+  const std::vector<RigidPose> from = Targets(hands);
   const int i0 = hands[0];
   Tracker tr;
   if (target_ >= 0) tr.Begin(w_, target_, h_->Pose(i0).t);
@@ -365,14 +371,11 @@ bool Interpreter::Rotate(const Phase& p, const std::vector<int>& hands) {
   std::snprintf(buf, sizeof buf, "%s turned %.1f deg of %.1f deg (hand %.1f deg), wrist force %.0f N",
                 target_ < 0 ? "nothing" : Target().c_str(), target_ < 0 ? 0.0 : tr.Rotation() * 180 / M_PI,
                 p.angle * 180 / M_PI, turned(), m_.Force(i0).norm());
-  if (!ok) return Fail(note_ + " (" + buf + ")");
-  note_ = buf;
-  return true;
+  return Finish(ok, buf);
 }
 
 bool Interpreter::Hold(const Phase& p, const std::vector<int>& hands) {
-  std::vector<RigidPose> at(2);
-  for (int i : hands) at[static_cast<std::size_t>(i)] = h_->Target(i);
+  const std::vector<RigidPose> at = Targets(hands);
   const double t0 = m_.elapsed();
   if (!Guarded(hands, [&](int i, double) { return at[static_cast<std::size_t>(i)]; }, p.duration, 0,
                [&] { return m_.elapsed() - t0; }, "s"))
@@ -385,8 +388,7 @@ bool Interpreter::Hold(const Phase& p, const std::vector<int>& hands) {
 
 bool Interpreter::Retreat(const Phase& p, const std::vector<int>& hands) {
   const double travel = OrDefault(p.distance, lim_);
-  std::vector<RigidPose> from(2);
-  for (int i : hands) from[static_cast<std::size_t>(i)] = h_->Target(i);
+  const std::vector<RigidPose> from = Targets(hands);
   if (!m_.Move(hands,
                [&](int i, double s) {
                  RigidPose T = from[static_cast<std::size_t>(i)];
@@ -467,10 +469,7 @@ void Interpreter::Run() {
     r_->rotation = internal::Angle(X0.R.transpose() * X.R);
     for (const auto& [adr, q0] : joints) r_->joint += std::fabs(w_->data()->qpos[adr] - q0);
   }
-  for (int b : m_.touched()) r_->touched.push_back(m_.BodyName(b));
-  r_->max_force = m_.max_force();
-  r_->steps = m_.steps();
-  r_->sim_time = m_.elapsed();
+  m_.Report(r_);
 }
 
 }  // namespace

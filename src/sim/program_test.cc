@@ -105,6 +105,9 @@ TEST_F(ProgramTest, PickAndPlaceBoxOnTable) {
   EXPECT_GT(r.displacement, 0.1);
   EXPECT_EQ(r.moved, std::vector<std::string>{"box"});
   ASSERT_EQ(r.phases.size(), 7u);
+  const std::string json = r.ToJson();
+  EXPECT_NE(json.find("\"max_rise\""), std::string::npos);
+  EXPECT_NE(json.find("\"phase\":\"release\""), std::string::npos) << json;
   // The box ends at rest on the table, upright, 15 cm aside (+y: the centre
   // is on the base's x axis).
   const RigidPose X = world_->BodyPose(box);

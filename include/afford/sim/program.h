@@ -1,6 +1,7 @@
 // afford/sim/program.h — control programs of the simulated hands built from a
-// small vocabulary of phases (SPEC §12; docs/OAC.md): what an OAC's execution
-// program (E of an OAC) is run by. Plain data in, plain data out.
+// small vocabulary of phases (SPEC §12; docs/OAC.md; docs/ACTIONS.md
+// "Programs (OAC execution)"): what an OAC's execution program (E of an OAC)
+// is run by. Plain data in, plain data out.
 //
 // Phases (each acts on the hands listed in Phase::hands; when empty, on
 // every hand of the request that has not retreated; several hands move
