@@ -69,10 +69,14 @@ class ProgramTest : public ::testing::Test {
     ASSERT_TRUE(r.ok()) << r.message();
     runner_ = std::make_unique<ProgramRunner>(std::move(*r));
   }
-  void LoadInline(const std::string& bodies) {
+  // option: replaces the test world's <option> element when not empty.
+  void LoadInline(const std::string& bodies, const std::string& option = "") {
     auto robot = hierarchy::LoadEmbodiment("armar3");
     ASSERT_TRUE(robot.ok());
-    Load(World::FromXml(Wrap(bodies), "test.xml", HandsMjcf(*robot)));
+    std::string xml = Wrap(bodies);
+    const std::string plain = "<option timestep=\"0.002\"/>";
+    if (!option.empty()) xml.replace(xml.find(plain), plain.size(), option);
+    Load(World::FromXml(xml, "test.xml", HandsMjcf(*robot)));
   }
   void LoadBundled(const std::string& name) {
     auto robot = hierarchy::LoadEmbodiment("armar3");
@@ -313,6 +317,62 @@ TEST_F(ProgramTest, ContactPressesUpToItsForce) {
   const auto soft = Run(q);
   EXPECT_EQ(soft.failed_phase, 1);
   EXPECT_NE(soft.reason.find("the force was not reached"), std::string::npos) << soft.reason;
+}
+
+TEST_F(ProgramTest, HeavyBlockSlipsOutOfTheHand) {
+  LoadInline(kPipeAndBlock);
+  // The 200 kg block (8 cm thick along x) grasped from above: 80 N of grip
+  // friction cannot lift it, the fingers slide up its faces and off.
+  ProgramRequest q;
+  q.poses = {PoseAt({0.6, 1, 0.30}, -Z_, X_)};
+  q.phases = {Approach(true), Make(PhaseType::kClose), Move(Direction::kUp, 0.1), Make(PhaseType::kRelease)};
+  const auto r = Run(q);
+  EXPECT_EQ(r.failed_phase, 2);
+  EXPECT_EQ(r.reason.rfind("phase 2 move: block slipped out of the hand after", 0), 0u) << r.reason;
+  EXPECT_TRUE(r.grasped);  // the close itself held
+  EXPECT_LT(r.max_rise, 0.005);
+}
+
+TEST_F(ProgramTest, FixedWheelStopsTheRotationAtTheForceLimit) {
+  LoadInline(Valves());
+  ProgramRequest q;
+  q.poses = {PoseAt({0.6, 1, 1.18}, -Z_, X_)};  // the top of the fixed disc's rim
+  q.axis = -X_;
+  q.center = {0.6, 1, 1};
+  q.phases = {Approach(true), Make(PhaseType::kClose), Rotate(M_PI / 2, 60), Make(PhaseType::kRelease)};
+  const auto r = Run(q);
+  EXPECT_EQ(r.failed_phase, 2);
+  EXPECT_EQ(r.reason.rfind("phase 2 rotate: force limit 60 N reached", 0), 0u) << r.reason;
+  EXPECT_EQ(r.joint, 0.0);
+  EXPECT_LT(r.rotation, 1e-6);
+  EXPECT_TRUE(r.moved.empty());
+  // The same on the valve beside it turns it.
+  q.poses = {PoseAt({0.6, 0, 1.18}, -Z_, X_)};
+  q.center = {0.6, 0, 1};
+  const auto valve = Run(q);
+  EXPECT_TRUE(valve.completed) << valve.reason;
+  EXPECT_GE(valve.joint, 1.2);
+}
+
+TEST_F(ProgramTest, TwoHandsLiftABoxTogether) {
+  // A 4 kg box (8 × 40 × 30 cm), grasped from above at both ends. Carrying
+  // it takes elliptic friction cones: under MuJoCo's default pyramidal cone
+  // (impratio 1) it creeps down through the fingers (2.8 cm during the
+  // lift) and slips out on the way down (docs/ACTIONS.md, "Programs").
+  LoadInline(R"(
+  <body name="box" pos="0.6 0 0.15"><freejoint/><geom type="box" size="0.04 0.2 0.15" mass="4"/></body>)",
+             R"(<option timestep="0.002" cone="elliptic" impratio="10"/>)");
+  ProgramRequest q;
+  q.poses = {PoseAt({0.6, 0.1, 0.30}, -Z_, X_), PoseAt({0.6, -0.1, 0.30}, -Z_, X_)};
+  Phase hold = Make(PhaseType::kHold);
+  hold.duration = 0.3;
+  q.phases = {Approach(true),  Make(PhaseType::kClose), Move(Direction::kUp, 0.1), hold, Move(Direction::kDown, 0.1),
+              Make(PhaseType::kRelease), Make(PhaseType::kRetreat)};
+  const auto r = Run(q);
+  EXPECT_TRUE(r.completed) << r.reason;
+  EXPECT_TRUE(r.grasped);
+  EXPECT_NEAR(r.max_rise, 0.1, 0.02);
+  EXPECT_LT(r.displacement, 0.01);  // put back where it stood
 }
 
 }  // namespace
