@@ -120,6 +120,19 @@ Status CheckRequest(const ProgramRequest& q, int hands) {
   return {};
 }
 
+// qpos address and value of each hinge/slide joint of the body that body b
+// is welded to (b itself, or the drawer its handle is fixed on); none for
+// bodies welded to the world.
+std::vector<std::pair<int, double>> WeldJoints(const World& w, int b) {
+  const mjModel* m = w.model();
+  const int weld = m->body_weldid[b];
+  std::vector<std::pair<int, double>> joints;
+  for (int j = 0; j < m->njnt; ++j)
+    if (weld > 0 && m->jnt_bodyid[j] == weld && (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE))
+      joints.emplace_back(m->jnt_qposadr[j], w.data()->qpos[m->jnt_qposadr[j]]);
+  return joints;
+}
+
 // One run of one program.
 class Interpreter {
  public:
@@ -257,9 +270,10 @@ bool Interpreter::Contact(const Phase& p, const std::vector<int>& hands) {
           });
   if (m_.aborted()) return false;
   const int i = hands[0];
+  const RigidPose& X = from[static_cast<std::size_t>(i)];
   char buf[160];
   std::snprintf(buf, sizeof buf, "hand %d pressed %.1f N of %.1f N after %s", i, pressing(i), p.force,
-                Cm((h_->Pose(i).t - from[static_cast<std::size_t>(i)].t).dot(from[static_cast<std::size_t>(i)].R.col(2))).c_str());
+                Cm((h_->Pose(i).t - X.t).dot(X.R.col(2))).c_str());
   for (int k : hands)
     if (!reached[static_cast<std::size_t>(k)]) return Fail(std::string(buf) + ": the force was not reached");
   note_ = buf;
@@ -438,14 +452,10 @@ void Interpreter::Run() {
   // The target: its origin, and the hinge/slide joints of the body it is
   // welded to (a handle moves with its drawer's joint).
   RigidPose X0;
-  std::vector<std::pair<int, double>> joints;  // qpos address, start value
-  const mjModel* m = w_->model();
+  std::vector<std::pair<int, double>> joints;
   if (target_ >= 0) {
     X0 = w_->BodyPose(target_);
-    const int weld = m->body_weldid[target_];
-    for (int j = 0; j < m->njnt; ++j)
-      if (weld > 0 && m->jnt_bodyid[j] == weld && (m->jnt_type[j] == mjJNT_HINGE || m->jnt_type[j] == mjJNT_SLIDE))
-        joints.emplace_back(m->jnt_qposadr[j], w_->data()->qpos[m->jnt_qposadr[j]]);
+    joints = WeldJoints(*w_, target_);
     m_.on_step = [&] { r_->max_rise = std::max(r_->max_rise, w_->BodyPose(target_).t.z() - X0.t.z()); };
   }
   for (std::size_t k = 0; k < q_.phases.size(); ++k) {
@@ -541,10 +551,10 @@ std::string ProgramResult::ToJson() const {
   j["joint"] = joint;
   j["grasped"] = grasped;
   j["contact"] = contact;
-  nlohmann::json phases = nlohmann::json::array();
-  for (const auto& p : this->phases)
-    phases.push_back({{"phase", std::string(ToString(p.type))}, {"ok", p.ok}, {"note", p.note}, {"sim_time", p.sim_time}});
-  j["phases"] = phases;
+  nlohmann::json log = nlohmann::json::array();
+  for (const auto& p : phases)
+    log.push_back({{"phase", std::string(ToString(p.type))}, {"ok", p.ok}, {"note", p.note}, {"sim_time", p.sim_time}});
+  j["phases"] = log;
   j["sim_time"] = sim_time;
   j["steps"] = steps;
   j["wall_ms"] = wall_ms;

@@ -127,8 +127,10 @@ struct ProgramResult {
   // (MuJoCo body_weldid: a handle without joints moves with its drawer's or
   // door's joint) — in m or rad (drawers, doors, valves).
   double displacement = 0, rotation = 0, max_rise = 0, joint = 0;
-  bool grasped = false;            // after the last close: both fingers on the target
-  bool contact = false;            // at the end of the last phase that is not a retreat: a hand (palm or finger) touches the target
+  bool grasped = false;            // after the last close: both fingers of its hands on the target
+  // At the end of the last phase that is not a retreat: a hand (palm or
+  // finger) touches the target.
+  bool contact = false;
   std::vector<PhaseLog> phases;
   double sim_time = 0;
   int steps = 0;
