@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "test_worlds.h"
@@ -181,6 +182,17 @@ TEST_F(ProgramTest, FlatPalmPushMovesAFreeBox) {
   LoadInline(kBoxes);
   ProgramRequest q;
   q.poses = {PoseAt({0.5, 0, 0.1}, X_, Z_)};  // the free box's face towards the robot
+  // Forward of a base turned 90° to the left is world +y: the palm slides
+  // along the face and the box barely moves; a vector along +x pushes it.
+  q.base.R = Eigen::AngleAxisd(M_PI / 2, Z_).toRotationMatrix();
+  q.keep_effect = false;
+  q.phases = {Approach(false), Move(Direction::kForward, 0.2, 100), Make(PhaseType::kRetreat)};
+  EXPECT_LT(Run(q).displacement, 0.05);
+  Phase along = Move(Direction::kVector, 0.2, 100);
+  along.vector = X_;
+  q.phases = {Approach(false), along, Make(PhaseType::kRetreat)};
+  EXPECT_GT(Run(q).displacement, 0.1);
+  q.keep_effect = true;
   q.phases = {Approach(false), Move(Direction::kGrasp, 0.2, 100), Make(PhaseType::kRetreat)};
   const auto r = Run(q);
   EXPECT_TRUE(r.completed) << r.reason;
