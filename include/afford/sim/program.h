@@ -82,11 +82,11 @@ Result<Direction> DirectionFromString(std::string_view s);
 
 struct Phase {
   PhaseType type = PhaseType::kApproach;
-  std::vector<int> hands;          // hand indices (0, 1); empty = every hand of the request
+  std::vector<int> hands;          // hand indices (0, 1); empty = every hand of the request not retreated
   bool fingers = true;             // approach: fingers open (true) or flat palm (false)
-  double distance = 0;             // approach, contact, move, retreat (m, ≥ 0)
+  double distance = 0;             // approach, contact, move, retreat (m, ≥ 0; approach/contact/retreat: 0 = approach_distance)
   double force = 0;                // contact: press force; move, rotate: limit (N, 0 = none)
-  double angle = 0;                // rotate (rad, signed)
+  double angle = 0;                // rotate (rad, signed, right-handed about ProgramRequest::axis)
   double duration = 0;             // hold (s)
   Direction direction = Direction::kGrasp;  // move
   Eigen::Vector3d vector = Eigen::Vector3d::Zero();  // move with Direction::kVector (W, unit)
@@ -105,7 +105,7 @@ struct ProgramRequest {
 struct PhaseLog {
   PhaseType type = PhaseType::kApproach;
   bool ok = false;
-  std::string note;                // one line, e.g. "pipe rose 20.0 cm"
+  std::string note;                // one line, e.g. "box moved 9.2 cm along up (hand 10.0 cm), wrist force 5 N"
   double sim_time = 0;             // s of simulated time in this phase
 };
 
