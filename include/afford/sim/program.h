@@ -84,7 +84,9 @@ struct Phase {
   PhaseType type = PhaseType::kApproach;
   std::vector<int> hands;          // hand indices (0, 1); empty = every hand of the request not retreated
   bool fingers = true;             // approach: fingers open (true) or flat palm (false)
-  double distance = 0;             // approach, contact, move, retreat (m, ≥ 0; approach/contact/retreat: 0 = approach_distance)
+  // approach, contact, move, retreat (m, ≥ 0; in approach, contact and
+  // retreat 0 means ActionLimits::approach_distance)
+  double distance = 0;
   double force = 0;                // contact: press force; move, rotate: limit (N, 0 = none)
   double angle = 0;                // rotate (rad, signed, right-handed about ProgramRequest::axis)
   double duration = 0;             // hold (s)
