@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "afford/io/primitives_json.h"
 #include "afford/oac/execute.h"
 #include "afford/oac/pddl.h"
+#include "afford/perception/cloud.h"
 #include "cli.h"
 #include "commands.h"
 
@@ -59,6 +61,14 @@ Result<std::map<std::string, double>> ParseParams(const std::vector<std::string>
   return out;
 }
 
+// --cloud FILE: the observed points (world frame) for the approach filter.
+Result<std::unique_ptr<fusion::PointSet>> LoadPoints(const std::string& path) {
+  if (path.empty()) return std::unique_ptr<fusion::PointSet>();
+  auto cloud = perception::LoadCloud(path);
+  if (!cloud) return cloud.error();
+  return std::make_unique<fusion::PointSet>(cloud->points);
+}
+
 }  // namespace
 
 int OacList(int argc, char** argv) {
@@ -81,7 +91,7 @@ int OacList(int argc, char** argv) {
 }
 
 int OacPropose(int argc, char** argv) {
-  std::string db, world, base, out;
+  std::string db, world, base, out, cloud;
   std::vector<std::string> extra, names;
   long scene = 0, primitive = 0, top = 5;
   cli::Parser p("afford oac propose",
@@ -96,9 +106,12 @@ int OacPropose(int argc, char** argv) {
   p.Option("--world", "W", "world whose robot_base gives reachability (without: reach is not checked)", &world);
   p.Option("--base", "X,Y,YAW", "robot base on the floor instead of robot_base (m, m, degrees)", &base);
   p.Repeated("--oacs", "PATH", "more OAC files or folders", &extra);
+  p.Option("--cloud", "FILE", "the scene's point cloud (PCD/PLY, world frame): approaches through points are removed", &cloud);
   p.Option("--out", "FILE", "also write the proposals as afford.proposals/1 JSON", &out);
   if (int rc = p.Parse(argc, argv)) return cli::Done(rc);
   if (scene <= 0) return cli::Fail("oac propose: --scene: expected a scene id (see afford memory list)");
+  auto points = LoadPoints(cloud);
+  if (!points) return cli::Fail("oac propose: " + points.message());
   if (!base.empty() && world.empty()) return cli::Fail("oac propose: --base needs --world");
   auto lib = LoadLibrary(extra);
   if (!lib) return cli::Fail("oac propose: " + lib.message());
@@ -108,6 +121,7 @@ int OacPropose(int argc, char** argv) {
   po.top_k = static_cast<int>(top);
   po.primitive_id = static_cast<int>(primitive);
   po.oacs = names;
+  po.points = points->get();
   Result<std::vector<oac::ProposalGroup>> groups = Fail("no proposals");
   if (world.empty()) {
     fusion::FusedScene::Options fo;
@@ -137,9 +151,9 @@ int OacPropose(int argc, char** argv) {
 }
 
 int OacRun(int argc, char** argv) {
-  std::string world, db, name, pose_file, base;
+  std::string world, db, name, pose_file, base, cloud;
   std::vector<std::string> extra, params;
-  long scene = 0, primitive = 0, proposal = 0;
+  long scene = 0, primitive = 0, proposal = 0, top = 5;
   bool force = false;
   cli::Parser p("afford oac run",
                 "Executes an OAC in a simulated world (from the world file's initial state) on a primitive\n"
@@ -150,14 +164,18 @@ int OacRun(int argc, char** argv) {
   p.Integer("--scene", "ID", "scene id", &scene);
   p.Option("--oac", "NAME", "the OAC (see afford oac list)", &name, true);
   p.Integer("--primitive", "ID", "primitive id", &primitive);
-  p.Integer("--proposal", "K", "proposal index of afford oac propose (default 0)", &proposal);
+  p.Integer("--proposal", "K", "proposal index of afford oac propose (default 0, the best)", &proposal);
+  p.Integer("--top", "K", "proposals considered, as afford oac propose --top (default 5)", &top);
   p.Option("--pose-file", "FILE", "end-effector poses {\"poses\": [{\"position\", \"rotation\"}]}", &pose_file);
   p.Repeated("--param", "NAME=VALUE", "task parameter override, within its range (repeat)", &params);
   p.Option("--base", "X,Y,YAW", "robot base on the floor instead of robot_base (m, m, degrees)", &base);
+  p.Option("--cloud", "FILE", "the scene's point cloud: proposals whose approach passes through points are skipped", &cloud);
   p.Flag("--force", "run even when a precondition fails", &force);
   p.Repeated("--oacs", "PATH", "more OAC files or folders", &extra);
   if (int rc = p.Parse(argc, argv)) return cli::Done(rc);
   if (scene <= 0 || primitive <= 0) return cli::Fail("oac run: --scene and --primitive: expected ids");
+  auto points = LoadPoints(cloud);
+  if (!points) return cli::Fail("oac run: " + points.message());
   oac::RunRequest q;
   q.oac = name;
   q.primitive_id = static_cast<int>(primitive);
@@ -177,6 +195,8 @@ int OacRun(int argc, char** argv) {
   if (!mem) return cli::Fail("oac run: " + mem.message());
   oac::SessionOptions so;
   so.progress = [](const std::string& line) { std::printf("  %s\n", line.c_str()); };
+  so.proposals.top_k = static_cast<int>(top);
+  so.proposals.points = points->get();
   auto s = oac::Session::Open(&*mem, scene, world, &*lib, so);
   if (!s) return cli::Fail("oac run: " + s.message());
   if (!base.empty()) {

@@ -3,7 +3,7 @@
      T4: a wooden board standing in front of T5, a valve on the wall. -->
 <mujoco model="walkman">
   <compiler angle="degree" autolimits="true"/>
-  <option timestep="0.002"/>
+  <option timestep="0.002" cone="elliptic" impratio="10"/>  <!-- elliptic cones: held loads do not creep (ACTIONS.md) -->
   <default>
     <geom friction="0.6 0.005 0.0001"/>
     <default class="steel"><geom density="7800" rgba="0.6 0.62 0.65 1"/></default>
@@ -19,9 +19,11 @@
     <body name="wall" pos="2.4 0 1.25">
       <geom name="wall_slab" type="box" size="0.1 2.5 1.25" rgba="0.82 0.8 0.75 1"/>
     </body>
-    <!-- T1: steel pipe ø 6 cm, 1.2 m long, on two supports (fixed) -->
+    <!-- T1: a loose thin-walled steel pipe ø 6 cm, 1.2 m long (2.5 kg), lying on two fixed supports;
+         a capsule, because fingers cannot hold MuJoCo 2.2 cylinders (ACTIONS.md) -->
     <body name="T1_pipe" pos="1.2 0.7 0.9">
-      <geom name="T1_tube" class="steel" type="cylinder" size="0.03 0.6" zaxis="0 1 0" density="1500" rgba="0.85 0.55 0.1 1"/>
+      <freejoint/>
+      <geom name="T1_tube" class="steel" type="capsule" size="0.03 0.57" zaxis="0 1 0" mass="2.5" rgba="0.85 0.55 0.1 1"/>
     </body>
     <body name="T1_supports" pos="1.2 0.7 0">
       <geom name="T1_support0" class="steel" type="box" size="0.03 0.03 0.435" pos="0 -0.5 0.435"/>

@@ -36,6 +36,25 @@ PointSet::PointSet(std::span<const Eigen::Vector3f> points, float cell)
       index_(x_, y_, z_, cell) {}
 
 // The per-contact scan, with its scratch buffers.
+int PointSet::CountInBox(const Eigen::Isometry3d& X, float hx, float hy, float z_lo, float z_hi,
+                         const geometry::Primitive& p, float margin, int stop) const {
+  const Eigen::Vector3d c = X * Eigen::Vector3d(0, 0, 0.5 * (z_lo + z_hi));
+  const float hz = 0.5f * (z_hi - z_lo);
+  const float radius = std::sqrt(hx * hx + hy * hy + hz * hz);
+  std::vector<std::uint32_t> near;
+  index_.Query(x_, y_, z_, {float(c.x()), float(c.y()), float(c.z())}, radius, &near);
+  const Eigen::Isometry3d inv = X.inverse();
+  int count = 0;
+  for (std::uint32_t i : near) {
+    const Eigen::Vector3d w(x_[i], y_[i], z_[i]);
+    const Eigen::Vector3d e = inv * w;
+    if (e.z() < z_lo || e.z() > z_hi || std::abs(e.x()) > hx || std::abs(e.y()) > hy) continue;
+    if (geometry::SolidDistance(p, w) <= margin) continue;
+    if (++count >= stop) break;
+  }
+  return count;
+}
+
 struct FreeSpaceScan {
   const geometry::Primitive& p;
   const sampling::Sampling& s;

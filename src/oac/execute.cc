@@ -175,8 +175,7 @@ Status Session::Impl::ResolvePoses(const Oac& o, std::size_t pi, const RunReques
     return {};
   }
   if (q.proposal < 0) return Fail("proposal: expected an index >= 0, got ", q.proposal);
-  ProposalOptions po = options.proposals;
-  po.top_k = std::max<int>(po.top_k, static_cast<int>(q.proposal) + 1);
+  ProposalOptions po = options.proposals;  // the proposals `afford oac propose --top K` shows
   po.primitive_id = f.primitive(pi).id;
   po.oacs = {o.name};
   Oac relaxed = o;  // with force, preconditions do not filter the proposals
@@ -298,11 +297,9 @@ Result<RunResult> Session::Impl::RunExecution(const Oac& o, std::size_t pi, cons
   double min = o.success.min;
   if (!o.success.parameter.empty()) min = o.success.factor * values->at(o.success.parameter);
   r.measured = Measured(o.success, p);
-  // Nothing was tried when the first approach did not reach the object, or
-  // the simulation failed: inconclusive, no evidence (SPEC §11).
-  const bool untried = p.unstable || (p.failed_phase >= 0 &&
-                                      pq.phases[static_cast<std::size_t>(p.failed_phase)].type == sim::PhaseType::kApproach &&
-                                      p.failed_phase == 0);
+  // Nothing was tried when an approach was blocked before its pose, or the
+  // simulation failed: inconclusive, no evidence (SPEC §11).
+  const bool untried = p.unstable || p.blocked;
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s = %.3f (need %s = %.3f)", o.success.quantity.c_str(), r.measured,
                 o.success.ToString().c_str(), min);

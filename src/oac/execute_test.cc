@@ -20,13 +20,13 @@ using nlohmann::json;
 
 // A free box on a fixed table in front of the robot, a ball beside it and a
 // fixed cabinet to the right; primitives: the box's front face, the ball,
-// the cabinet's front.
+// the cabinet's front (1.3 m × 1.2 m: fixed).
 constexpr const char* kWorld = R"(<mujoco model="table"><compiler autolimits="true"/><worldbody>
   <geom name="floor" type="plane" size="5 5 0.1"/><site name="robot_base" pos="0 0 0"/>
   <body name="table" pos="0.8 0 0.4"><geom type="box" size="0.3 0.6 0.4"/></body>
   <body name="box" pos="0.6 0 0.9"><freejoint/><geom type="box" size="0.1 0.1 0.1" mass="2"/></body>
   <body name="ball" pos="0.7 0.35 0.9"><freejoint/><geom type="sphere" size="0.1" mass="1"/></body>
-  <body name="cabinet" pos="0.9 -0.9 0.6"><geom type="box" size="0.3 0.3 0.6"/></body>
+  <body name="cabinet" pos="0.9 -1.35 0.6"><geom type="box" size="0.3 0.65 0.6"/></body>
 </worldbody></mujoco>)";
 
 constexpr const char* kPrimitives = R"({"schema": "afford.primitives/1", "up": [0, 0, 1], "primitives": [
@@ -34,7 +34,20 @@ constexpr const char* kPrimitives = R"({"schema": "afford.primitives/1", "up": [
    "polygon": [[0.5, -0.1, 0.8], [0.5, 0.1, 0.8], [0.5, 0.1, 1.0], [0.5, -0.1, 1.0]]},
   {"id": 2, "type": "sphere", "center": [0.7, 0.35, 0.9], "radius": 0.1},
   {"id": 4, "type": "plane", "normal": [-1, 0, 0], "thickness": 0.01,
-   "polygon": [[0.6, -1.2, 0.5], [0.6, -0.6, 0.5], [0.6, -0.6, 1.2], [0.6, -1.2, 1.2]]}]})";
+   "polygon": [[0.6, -2.0, 0.0], [0.6, -0.7, 0.0], [0.6, -0.7, 1.2], [0.6, -2.0, 1.2]]}]})";
+
+// The face pose of a sampling nearest p whose grasp direction is +x (into the cabinet).
+std::size_t NearestFacePose(const sampling::Sampling& s, const Eigen::Vector3d& p) {
+  std::size_t best = 0;
+  double bd = 1e9;
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    if (s.kind[s.contact_of(j)] != sampling::ContactKind::kFace) continue;
+    const Eigen::Isometry3d X = s.Pose(j);
+    const double d = (X.translation() - p).norm() + (X.rotation().col(2) - Eigen::Vector3d::UnitX()).norm();
+    if (d < bd) bd = d, best = j;
+  }
+  return best;
+}
 
 class ExecuteTest : public ::testing::Test {
  protected:
@@ -150,7 +163,7 @@ TEST_F(ExecuteTest, RefusalsWriteNothingAndForceRunsAnyway) {
     q.primitive_id = c.primitive;
     q.proposal = c.proposal;
     auto r = s->Run(q);
-    ASSERT_FALSE(r.ok()) << c.oac;
+    ASSERT_FALSE(r.ok()) << c.oac << " on " << c.primitive << " ran: " << r->outcome << ", " << r->reason;
     EXPECT_NE(r.message().find(c.says), std::string::npos) << r.message();
   }
   // A pose given explicitly where the precondition fails: refused with the belief.
@@ -159,7 +172,7 @@ TEST_F(ExecuteTest, RefusalsWriteNothingAndForceRunsAnyway) {
   RunRequest q;
   q.oac = "push-away";
   q.primitive_id = 4;
-  q.poses = {sim::RigidPose::FromIsometry(f.sampling(cab).Pose(f.evaluation(cab).best_poses[f.hierarchy().Find("Lean")][0].index))};
+  q.poses = {sim::RigidPose::FromIsometry(f.sampling(cab).Pose(NearestFacePose(f.sampling(cab), {0.6, -0.8, 1.0})))};
   auto refused = s->Run(q);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.message().find("precondition E(Push) >= 0.5 fails: E = "), std::string::npos) << refused.message();

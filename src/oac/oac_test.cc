@@ -217,6 +217,44 @@ TEST(OacProposals, FreeSpaceRefutationsRemoveGraspPoses) {
   EXPECT_EQ(after->front().filtered.back().filter, "free-space");
 }
 
+TEST(OacProposals, ObservedPointsInTheApproachPathRemovePoses) {
+  const fusion::FusedScene f = Fused();
+  auto lib = Library::Load(H());
+  ProposalOptions po;
+  po.oacs = {"push-away"};
+  po.primitive_id = 1;
+  po.top_k = 1000;
+  auto front = [](const ProposalGroup& g) {
+    std::size_t n = 0;
+    for (const auto& p : g.proposals) n += p.X[0].R.col(2).x() > 0.9;  // pushing along +x, from the robot's side
+    return n;
+  };
+  auto before = Propose(f, {}, *lib, nullptr, po);
+  ASSERT_TRUE(before.ok());
+  ASSERT_GT(front(before->front()), 0u);
+  // A screen of points 5 cm in front of the plate: every frontal approach passes through it.
+  std::vector<Eigen::Vector3f> pts;
+  for (float y = -0.3f; y <= 0.3f; y += 0.01f)
+    for (float z = 0.6f; z <= 1.2f; z += 0.01f) pts.emplace_back(0.45f, y, z);
+  const fusion::PointSet screen(pts);
+  po.points = &screen;
+  auto after = Propose(f, {}, *lib, nullptr, po);
+  ASSERT_TRUE(after.ok());
+  EXPECT_EQ(front(after->front()), 0u);
+  bool counted = false;
+  for (const auto& fc : after->front().filtered) counted = counted || (fc.filter == "approach" && fc.removed > 0);
+  EXPECT_TRUE(counted);
+  // Points on the plate itself are the target, not obstacles.
+  std::vector<Eigen::Vector3f> own;
+  for (float y = -0.1f; y <= 0.1f; y += 0.01f)
+    for (float z = 0.8f; z <= 1.0f; z += 0.01f) own.emplace_back(0.5f, y, z);
+  const fusion::PointSet plate(own);
+  po.points = &plate;
+  auto self = Propose(f, {}, *lib, nullptr, po);
+  ASSERT_TRUE(self.ok());
+  EXPECT_EQ(front(self->front()), front(before->front()));
+}
+
 TEST(OacPddl, DomainAndProblemFollowTheLibraryAndTheBelief) {
   const fusion::FusedScene f = Fused();
   auto lib = Library::Load(H());

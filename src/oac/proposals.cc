@@ -104,14 +104,28 @@ std::vector<char> FreeSpaceBlocked(std::span<const fusion::Observation> log, int
 }
 
 struct Filters {
-  std::vector<FilterCount> counts{{"type", 0, ""}, {"precondition", 0, ""}, {"free-space", 0, ""}, {"reach", 0, ""}};
+  std::vector<FilterCount> counts{
+      {"type", 0, ""}, {"precondition", 0, ""}, {"free-space", 0, ""}, {"approach", 0, ""}, {"reach", 0, ""}};
   void Remove(std::size_t k, const std::string& why) {
     if (counts[k].removed++ == 0) counts[k].example = why;
   }
 };
 
+// Observed points in the palm's approach path to pose X (0 without points).
+int ApproachObstacles(const fusion::FusedScene& f, std::size_t pi, const Eigen::Isometry3d& X,
+                      const ProposalOptions& po) {
+  if (!po.points) return 0;
+  const hierarchy::Embodiment& robot = f.evaluator().robot();
+  const geometry::Primitive& p = f.primitive(pi);
+  const float margin = std::max(po.margin, 3.0f * static_cast<float>(p.fit.residual_rms));
+  const float back = static_cast<float>(robot.actions.approach_distance) + po.palm_depth;
+  return po.points->CountInBox(X, float(robot.beta_B / 2), float(robot.beta_L / 2), -back, -0.01f, p, margin,
+                               po.min_points);
+}
+
 ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Observation> log, const Oac& o,
-                         std::size_t pi, const sim::Reach* reach, int top_k) {
+                         std::size_t pi, const sim::Reach* reach, const ProposalOptions& po) {
+  const int top_k = po.top_k;
   const geometry::Primitive& p = f.primitive(pi);
   const int node = f.hierarchy().Find(o.affordance);
   ProposalGroup g;
@@ -142,6 +156,11 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
         fl.Remove(2, "the hand has no free space there (free-space observation)");
         continue;
       }
+      if (ApproachObstacles(f, pi, s.Pose(c.i), po) >= po.min_points ||
+          (c.pair && ApproachObstacles(f, pi, s.Pose(c.j), po) >= po.min_points)) {
+        fl.Remove(3, "observed points in the hand's approach path (it would collide on the way in)");
+        continue;
+      }
       Proposal pr;
       pr.poses.push_back(c.i);
       if (c.pair) pr.poses.push_back(c.j);
@@ -149,7 +168,7 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
       if (reach) {
         pr.reach = c.pair ? reach->Check(pr.X[0], pr.X[1]) : reach->Check(pr.X[0]);
         if (!pr.reach.reachable) {
-          fl.Remove(3, pr.reach.reason);
+          fl.Remove(4, pr.reach.reason);
           continue;
         }
       }
@@ -177,6 +196,8 @@ nlohmann::json PoseJson(const RigidPose& X) {
 Status ProposalOptions::Validate() const {
   if (top_k < 1) return Fail("top_k: expected a count >= 1, got ", top_k);
   if (primitive_id < 0) return Fail("primitive: expected an id >= 0, got ", primitive_id);
+  if (min_points < 1) return Fail("min_points: expected >= 1, got ", min_points);
+  if (!(margin > 0) || !(palm_depth >= 0)) return Fail("margin, palm_depth: expected > 0 and >= 0");
   return {};
 }
 
@@ -212,7 +233,7 @@ Result<std::vector<ProposalGroup>> Propose(const fusion::FusedScene& f, std::spa
   }
   std::vector<ProposalGroup> out;
   for (const Oac* o : oacs)
-    for (std::size_t pi : prims) out.push_back(ProposeOne(f, log, *o, pi, reach, options.top_k));
+    for (std::size_t pi : prims) out.push_back(ProposeOne(f, log, *o, pi, reach, options));
   return out;
 }
 
@@ -250,7 +271,10 @@ std::string ProposalsTable(const std::vector<ProposalGroup>& groups) {
     s << buf;
     for (const auto& p : g.proposals) {
       std::string poses;
-      for (auto k : p.poses) poses += (poses.empty() ? "" : "/") + std::to_string(k);
+      for (auto k : p.poses) {
+        if (!poses.empty()) poses += '/';
+        poses += std::to_string(k);
+      }
       std::snprintf(buf, sizeof buf, "  #%zu pose %-11s E %.3f  b %.3f  d %.3f  u %.3f  at (%.2f, %.2f, %.2f)\n",
                     p.rank, poses.c_str(), p.e, p.b, p.d, p.u, p.X[0].t.x(), p.X[0].t.y(), p.X[0].t.z());
       s << buf;

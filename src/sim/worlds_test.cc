@@ -99,7 +99,7 @@ TEST(WorldsTest, ClearPathHasALoosePipeAFreeChairAndAFixedBox) {
 
 TEST(WorldsTest, WalkmanHasItsFiveTargets) {
   World w = Load("walkman");
-  EXPECT_FALSE(Body(w, "T1_pipe").free);
+  EXPECT_TRUE(Body(w, "T1_pipe").free);  // the pilot removes it (thesis §7.3.3)
   EXPECT_TRUE(Body(w, "T2_wood_block").free);
   EXPECT_TRUE(Body(w, "T3_metal_block").free);
   EXPECT_GT(Body(w, "T3_metal_block").mass, 5 * Body(w, "T2_wood_block").mass);

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <span>
 #include <vector>
 
@@ -57,6 +58,11 @@ class PointSet {
  public:
   explicit PointSet(std::span<const Eigen::Vector3f> points, float cell = 0.05f);
   std::size_t size() const { return x_.size(); }
+  // Points in the box |x| ≤ hx, |y| ≤ hy, z_lo ≤ z ≤ z_hi of frame X (W),
+  // not counting those within `margin` of primitive p taken as a solid (the
+  // target itself, geometry::SolidDistance); stops counting at `stop`.
+  int CountInBox(const Eigen::Isometry3d& X, float hx, float hy, float z_lo, float z_hi,
+                 const geometry::Primitive& p, float margin, int stop) const;
 
  private:
   friend struct FreeSpaceScan;

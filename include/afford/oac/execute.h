@@ -41,7 +41,7 @@ namespace afford::oac {
 struct RunRequest {
   std::string oac;
   int primitive_id = 0;
-  long proposal = 0;                        // index into Propose()'s proposals for (oac, primitive)
+  long proposal = 0;                        // index into Propose()'s proposals for (oac, primitive), < top_k
   std::vector<sim::RigidPose> poses;        // non-empty: use these instead of a proposal
   std::map<std::string, double> parameters; // overrides, within range
   bool force = false;                       // run even when a precondition fails

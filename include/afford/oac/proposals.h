@@ -9,6 +9,11 @@
 //   type          the primitive cannot take the OAC (e.g. turn on a sphere)
 //   precondition  a Condition fails at the pose (the first failing one named)
 //   free-space    a free-space observation in the log refutes the pose
+//   approach      with observed points (ProposalOptions::points): the
+//                 palm's straight approach — the box β_B × β_L swept from
+//                 approach_distance + palm depth before the pose to 1 cm
+//                 before it — holds min_points points that are not the
+//                 target (the hand would collide on the way in)
 //   reach         unreachable from the robot base (sim::Reach), when given
 // The top_k survivors are the proposals, each with b, d, u = 1 − b − d and
 // E = b + u/2 of the affordance at its pose (pair).
@@ -20,6 +25,7 @@
 #include <vector>
 
 #include "afford/core/result.h"
+#include "afford/fusion/free_space.h"
 #include "afford/fusion/fusion.h"
 #include "afford/oac/oac.h"
 #include "afford/sim/reach.h"
@@ -30,7 +36,11 @@ struct ProposalOptions {
   int top_k = 5;                     // proposals kept per (OAC, primitive)
   int primitive_id = 0;              // 0 = every primitive
   std::vector<std::string> oacs;     // empty = every OAC of the library
-  Status Validate() const;           // top_k ≥ 1
+  const fusion::PointSet* points = nullptr;  // observed points (W) for the approach filter; not owned
+  int min_points = 5;                // approach: points that block (robust to stray points)
+  float margin = 0.01f;              // approach: points this close to the target are the target
+  float palm_depth = 0.05f;          // approach: palm and wrist behind the contact face (m)
+  Status Validate() const;           // top_k ≥ 1, min_points ≥ 1, margin > 0, palm_depth ≥ 0
 };
 
 struct Proposal {
@@ -42,7 +52,7 @@ struct Proposal {
 };
 
 struct FilterCount {
-  std::string filter;                // "type", "precondition", "free-space", "reach"
+  std::string filter;                // "type", "precondition", "free-space", "approach", "reach"
   std::size_t removed = 0;
   std::string example;               // the reason of the first removed candidate
 };
