@@ -159,6 +159,13 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Bool("fit_spheres", &p.fit_spheres);
         r.Num("assign_distance", &p.assign_distance);
         r.Num("curved_segment_share", &p.curved_segment_share);
+        r.Bool("thin_cylinders", &p.thin_cylinders);
+        r.Num("thin_min_radius", &p.thin_min_radius);
+        r.Num("thin_max_radius", &p.thin_max_radius);
+        r.Num("thin_band", &p.thin_band);
+        r.Num("thin_elongation", &p.thin_elongation);
+        r.Num("thin_noise_factor", &p.thin_noise_factor);
+        r.Num("thin_plane_ratio", &p.thin_plane_ratio);
         r.Bool("concave_boundary", &p.concave_boundary);
         r.Num("hull_alpha", &p.hull_alpha);
         r.Uns("seed", &p.seed);
@@ -230,7 +237,11 @@ std::string PresetToJson(const PipelineOptions& o) {
                      {"plane_preference", q.plane_preference}, {"min_radius", q.min_radius},
                      {"max_radius", q.max_radius}, {"max_cylinder_length", q.max_cylinder_length},
                      {"fit_cylinders", q.fit_cylinders}, {"fit_spheres", q.fit_spheres},
-                     {"assign_distance", q.assign_distance}, {"curved_segment_share", q.curved_segment_share}, {"concave_boundary", q.concave_boundary},
+                     {"assign_distance", q.assign_distance}, {"curved_segment_share", q.curved_segment_share},
+                     {"thin_cylinders", q.thin_cylinders}, {"thin_min_radius", q.thin_min_radius},
+                     {"thin_max_radius", q.thin_max_radius}, {"thin_band", q.thin_band},
+                     {"thin_elongation", q.thin_elongation}, {"thin_noise_factor", q.thin_noise_factor},
+                     {"thin_plane_ratio", q.thin_plane_ratio}, {"concave_boundary", q.concave_boundary},
                      {"hull_alpha", q.hull_alpha}, {"seed", q.seed}};
   return j.dump(2) + "\n";
 }

@@ -19,6 +19,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <unordered_map>
 
 #include "organized.h"
 
@@ -48,6 +49,12 @@ Status PrimitiveOptions::Validate() const {
   if (!pos(min_radius) || max_radius <= min_radius) return Fail("primitives.min_radius/max_radius: expected 0 < min < max");
   if (!(curved_segment_share > 0 && curved_segment_share <= 1)) return Fail("primitives.curved_segment_share: expected (0, 1]");
   if (!pos(max_cylinder_length)) return Fail("primitives.max_cylinder_length: expected > 0");
+  if (!pos(thin_min_radius) || thin_max_radius <= thin_min_radius)
+    return Fail("primitives.thin_min_radius/thin_max_radius: expected 0 < min < max (m)");
+  if (!pos(thin_band)) return Fail("primitives.thin_band: expected > 0 (m)");
+  if (!pos(thin_noise_factor)) return Fail("primitives.thin_noise_factor: expected > 0");
+  if (!(thin_plane_ratio >= 1) || !std::isfinite(thin_plane_ratio)) return Fail("primitives.thin_plane_ratio: expected >= 1");
+  if (!(thin_elongation >= 0) || !std::isfinite(thin_elongation)) return Fail("primitives.thin_elongation: expected >= 0");
   return {};
 }
 
@@ -777,6 +784,324 @@ void CurvedSegments(const Context& cx, const Segmentation& seg, const std::vecto
   }
 }
 
+// ---------------------------------------------------------------- thin cylinders
+// A pipe, bar or handle (radius thin_min_radius..thin_max_radius) turns its
+// normals faster than the patch threshold and is seen with a depth noise
+// comparable to its radius: it breaks into narrow strips that planes fit
+// within tolerance, or (voxel grid, k-NN normals) into many small segments
+// that no model explains. This pass pools what no primitive explains and the
+// inliers of narrow planes (in-plane width ≤ 2 · thin_max_radius), looks for
+// an elongated cylinder in the pool by RANSAC on oriented point pairs (axis
+// n₁ × n₂; inliers within min(tolerance, thin_band) whose normal points
+// away from the axis), refines it by least squares and keeps it when its
+// connected inliers run at least thin_elongation · r along the axis. Narrow
+// planes that it covers by half or more are replaced by it.
+
+// In-plane extent of a plane's inliers along their minor principal axis (m).
+double PlaneWidth(const Context& cx, const geometry::Primitive& p) {
+  const auto* pl = p.plane();
+  if (!pl || p.inliers.size() < 3) return 1e9;
+  const Vec3 e1 = pl->normal.unitOrthogonal(), e2 = pl->normal.cross(e1);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> uv;
+  uv.reserve(p.inliers.size());
+  for (int i : p.inliers) {
+    const Vec3 q = cx.f.points[i].cast<double>();
+    uv.emplace_back(q.dot(e1), q.dot(e2));
+    mean += uv.back();
+  }
+  mean /= static_cast<double>(uv.size());
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (const auto& v : uv) C.noalias() += (v - mean) * (v - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
+  const Eigen::Vector2d minor = es.eigenvectors().col(0);
+  double lo = 1e18, hi = -1e18;
+  for (const auto& v : uv) { const double t = v.dot(minor); lo = std::min(lo, t); hi = std::max(hi, t); }
+  return hi - lo;
+}
+
+// Cylinder through two oriented points (axis n₁ × n₂); false if ill-posed.
+bool CylinderFromPair(const Context& cx, int i, int j, Model* m) {
+  const Vec3 p1 = cx.f.points[i].cast<double>(), p2 = cx.f.points[j].cast<double>();
+  const Vec3 n1 = cx.f.normals[i].cast<double>(), n2 = cx.f.normals[j].cast<double>();
+  Vec3 a = n1.cross(n2);
+  if (a.norm() < 0.15) return false;  // normals within ~9°: axis undetermined
+  a.normalize();
+  const Vec3 e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+  const Eigen::Vector2d P1(p1.dot(e1), p1.dot(e2)), P2(p2.dot(e1), p2.dot(e2));
+  const Eigen::Vector2d N1 = Eigen::Vector2d(n1.dot(e1), n1.dot(e2)).normalized();
+  const Eigen::Vector2d N2 = Eigen::Vector2d(n2.dot(e1), n2.dot(e2)).normalized();
+  // P1 − r1·N1 = P2 − r2·N2 (the normals point away from the axis).
+  Eigen::Matrix2d A;
+  A << N1, -N2;
+  const Eigen::Vector2d r = A.colPivHouseholderQr().solve(P1 - P2);
+  if (!(r[0] > 0 && r[1] > 0) || std::abs(r[0] - r[1]) > 0.3 * (r[0] + r[1])) return false;
+  m->type = geometry::PrimitiveType::kCylinder;
+  m->a = a;
+  m->r = 0.5 * (r[0] + r[1]);
+  const Eigen::Vector2d C = P1 - r[0] * N1;
+  m->c = C.x() * e1 + C.y() * e2 + p1.dot(a) * a;
+  return m->r >= cx.o.thin_min_radius && m->r <= cx.o.thin_max_radius;
+}
+
+// Whether pool point i supports thin cylinder m: near the surface, and its
+// normal within 45° of the direction away from the axis.
+bool ThinInlier(const Context& cx, const Model& m, int i) {
+  const Vec3 v = cx.f.points[i].cast<double>() - m.c;
+  const Vec3 radial = v - v.dot(m.a) * m.a;
+  const double d = radial.norm();
+  if (std::abs(d - m.r) > std::min(cx.Tol(i), cx.o.thin_band)) return false;
+  const Eigen::Vector3f& n = cx.f.normals[i];
+  return !n.allFinite() || n.cast<double>().dot(radial) > 0.7 * d;
+}
+
+// The largest connected part of `idx` (sorted): points in 26-adjacent cells
+// of a cluster_tolerance grid are connected (linear time; a k-d tree's
+// radius searches cost more than the rest of the thin-cylinder search).
+std::vector<int> LargestCluster(const Context& cx, const std::vector<int>& idx) {
+  if (idx.empty()) return {};
+  const double cell = cx.o.cluster_tolerance;
+  auto key = [](long x, long y, long z) { return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF); };
+  std::unordered_map<long, int> id;
+  std::vector<std::array<long, 3>> cells;
+  std::vector<int> of(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3f& p = cx.f.points[idx[k]];
+    const std::array<long, 3> c = {static_cast<long>(std::floor(p.x() / cell)), static_cast<long>(std::floor(p.y() / cell)),
+                                   static_cast<long>(std::floor(p.z() / cell))};
+    auto [it, fresh] = id.try_emplace(key(c[0], c[1], c[2]), static_cast<int>(cells.size()));
+    if (fresh) cells.push_back(c);
+    of[k] = it->second;
+  }
+  std::vector<int> parent(cells.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz) {
+          auto it = id.find(key(cells[c][0] + dx, cells[c][1] + dy, cells[c][2] + dz));
+          if (it == id.end()) continue;
+          const int a = find(static_cast<int>(c)), b = find(it->second);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+  std::vector<int> size(cells.size(), 0);
+  for (int c : of) ++size[find(c)];
+  const int best = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<int> out;
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    if (find(of[k]) == best) out.push_back(idx[k]);
+  return out;
+}
+
+// Geometric least squares (Gauss-Newton, 8 steps) of a cylinder's axis,
+// axis point and radius on `idx`, starting from *m. Kasa's algebraic circle
+// fit underestimates the radius of a short, noisy arc (a thin pipe seen from
+// one side), so thin cylinders are refined on the distances themselves.
+bool RefineCylinder(const Context& cx, const std::vector<int>& idx, Model* m) {
+  if (idx.size() < 10) return false;
+  Vec3 a = m->a.normalized(), c = m->c;
+  double r = m->r;
+  Vec3 mean = Vec3::Zero();
+  for (int i : idx) mean += cx.f.points[i].cast<double>();
+  mean /= static_cast<double>(idx.size());
+  c += (mean - c).dot(a) * a;  // axis point at the data's centre: a well-conditioned tilt
+  for (int step = 0; step < 8; ++step) {
+    const Vec3 e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+    Eigen::Matrix<double, 5, 5> H = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> g = Eigen::Matrix<double, 5, 1>::Zero();
+    for (int i : idx) {
+      const Vec3 v = cx.f.points[i].cast<double>() - c;
+      const double t = v.dot(a);
+      const Vec3 w = v - t * a;
+      const double d = w.norm();
+      if (!(d > 1e-9)) continue;
+      const Vec3 u = w / d;
+      Eigen::Matrix<double, 5, 1> J;
+      J << -u.dot(e1), -u.dot(e2), -t * u.dot(e1), -t * u.dot(e2), -1;
+      H.noalias() += J * J.transpose();
+      g += J * (d - r);
+    }
+    H.diagonal() *= 1.0 + 1e-6;
+    const Eigen::Matrix<double, 5, 1> delta = H.ldlt().solve(-g);
+    if (!delta.allFinite()) return false;
+    c += delta[0] * e1 + delta[1] * e2;
+    a = (a + delta[2] * e1 + delta[3] * e2).normalized();
+    r += delta[4];
+    if (delta.head<2>().norm() < 1e-6 && delta.segment<2>(2).norm() < 1e-6 && std::abs(delta[4]) < 1e-6) break;
+  }
+  if (!(r > 0) || !a.allFinite() || !c.allFinite()) return false;
+  m->type = geometry::PrimitiveType::kCylinder;
+  m->a = a;
+  m->c = c;
+  m->r = r;
+  return true;
+}
+
+// Checks and refines one hypothesis against the whole pool: its largest
+// connected set of inliers, geometric refinement, radius and length limits.
+bool AcceptThinCylinder(const Context& cx, const std::vector<int>& pool, Model best, Fitted* out) {
+  auto inliers_of = [&](const Model& m) {
+    std::vector<int> in;
+    for (int i : pool) if (ThinInlier(cx, m, i)) in.push_back(i);
+    if (static_cast<int>(in.size()) < cx.o.min_inliers) in.clear();  // not worth clustering
+    return LargestCluster(cx, in);
+  };
+  std::vector<int> in = inliers_of(best);
+  for (int round = 0; round < 3; ++round) {  // geometric least squares on the inliers
+    Model refined = best;
+    if (!RefineCylinder(cx, in, &refined) || refined.r > cx.o.thin_max_radius || refined.r < cx.o.thin_min_radius)
+      break;
+    std::vector<int> rin = inliers_of(refined);
+    if (10 * rin.size() < 9 * in.size()) break;
+    best = refined;
+    in = std::move(rin);
+  }
+  if (static_cast<int>(in.size()) < cx.o.min_inliers) return false;
+  double lo = 1e18, hi = -1e18, ss = 0;
+  for (int i : in) {
+    const Vec3 q = cx.f.points[i].cast<double>();
+    const double t = (q - best.c).dot(best.a);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+    const double e = Distance(best, q);
+    ss += e * e;
+  }
+  if (hi - lo < cx.o.thin_elongation * best.r) return false;
+  // The residual must look like depth noise, not like two planes meeting at
+  // an edge (blended normals there mimic a cylinder of a few cm).
+  double sn = 0;
+  for (int i : in) {
+    const Vec3 q = cx.f.points[i].cast<double>();
+    const double e = Distance(best, q);
+    sn += e * e / std::max(1.0, (q - cx.eye).squaredNorm());
+  }
+  const double rms_n = std::sqrt(sn / static_cast<double>(in.size()));
+  const double limit = cx.f.noise >= 0 ? std::max(0.001, cx.o.thin_noise_factor * cx.f.noise) : 0.5 * cx.o.thin_band;
+  if (rms_n > limit) return false;
+  // Curvature must be observed: one plane through the inliers fits them
+  // markedly worse (a wide, flat stretch or two blended faces fit a large
+  // radius about as well as a plane).
+  Model plane;
+  if (FitPlane(cx, in, &plane)) {
+    double sp = 0;
+    for (int i : in) { const double e = Distance(plane, cx.f.points[i].cast<double>()); sp += e * e; }
+    const double plane_rms = std::sqrt(sp / static_cast<double>(in.size()));
+    const double rms = std::sqrt(ss / static_cast<double>(in.size()));
+    if (plane_rms < cx.o.thin_plane_ratio * rms) return false;
+  }
+  out->m = best;
+  out->inliers = std::move(in);
+  out->rms = std::sqrt(ss / static_cast<double>(out->inliers.size()));
+  return true;
+}
+
+// One thin cylinder in `pool` (sorted), or false. Hypotheses come from
+// oriented pairs within 1.5 · thin_max_radius of a random seed and are scored
+// on the seed's neighbourhood (its 64 nearest pool points there) (a pipe may be 1 % of a registered scene's
+// pool); the best few distinct ones are checked against the whole pool.
+bool FindThinCylinder(const Context& cx, const std::vector<int>& pool, std::mt19937* rng, Fitted* out) {
+  if (static_cast<int>(pool.size()) < cx.o.min_inliers) return false;
+  auto pc = Subcloud(cx.f, pool);
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(pc);
+  std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+  std::vector<int> nb;
+  std::vector<float> d2;
+  struct Hypothesis { int count; int seed; Model m; };
+  std::vector<Hypothesis> hyp;
+  const int iterations = std::min(1000, std::max(cx.o.max_iterations, static_cast<int>(pool.size() / 50)));
+  for (int it = 0; it < iterations; ++it) {
+    const std::size_t k = pick(*rng);
+    if (!cx.f.normals[pool[k]].allFinite()) continue;
+    if (tree.radiusSearch(static_cast<int>(k), 1.5 * cx.o.thin_max_radius, nb, d2, 64) < 10) continue;
+    const int j = pool[nb[std::uniform_int_distribution<std::size_t>(0, nb.size() - 1)(*rng)]];
+    Model m;
+    if (!cx.f.normals[j].allFinite() || !CylinderFromPair(cx, pool[k], j, &m)) continue;
+    int count = 0;
+    for (int q : nb) count += ThinInlier(cx, m, pool[q]);
+    if (count >= 10) hyp.push_back({count, pool[static_cast<int>(k)], m});
+  }
+  std::stable_sort(hyp.begin(), hyp.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.count > b.count; });
+  std::vector<Model> tried;
+  for (const Hypothesis& h : hyp) {
+    if (tried.size() >= 4) break;
+    bool same = false;  // a seed on a cylinder already tried
+    for (const Model& m : tried) same = same || ThinInlier(cx, m, h.seed);
+    if (same) continue;
+    tried.push_back(h.m);
+    if (AcceptThinCylinder(cx, pool, h.m, out)) return true;
+  }
+  return false;
+}
+
+void ThinCylinders(const Context& cx, const Segmentation& seg, const Vec3& up,
+                   std::vector<std::vector<geometry::Primitive>>* prims,
+                   std::vector<std::vector<std::vector<int>>>* extra) {
+  const std::size_t n = cx.f.points.size();
+  std::vector<char> explained(n, 0), narrow(n, 0);
+  for (std::size_t g = 0; g < prims->size(); ++g)
+    for (std::size_t j = 0; j < (*prims)[g].size(); ++j) {
+      const auto& p = (*prims)[g][j];
+      const bool thin = PlaneWidth(cx, p) <= 2 * cx.o.thin_max_radius;
+      for (int i : p.inliers) (thin ? narrow : explained)[i] = 1;
+      for (int i : (*extra)[g][j]) (thin ? narrow : explained)[i] = 1;
+    }
+  std::vector<int> pool;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!explained[i] || narrow[i]) pool.push_back(static_cast<int>(i));
+  std::mt19937 rng(cx.o.seed);
+  for (int found = 0; found < 8; ++found) {
+    Fitted cyl;
+    if (!FindThinCylinder(cx, pool, &rng, &cyl)) break;
+    std::vector<char> in(n, 0);
+    for (int i : cyl.inliers) in[i] = 1;
+    // Narrow planes it covers by half or more give way; the others keep their points.
+    for (auto& gp : *prims)
+      for (const auto& p : gp) {
+        if (!p.plane()) continue;
+        std::size_t covered = 0;
+        for (int i : p.inliers) covered += in[i];
+        if (covered == 0 || 2 * covered >= p.inliers.size()) continue;
+        for (int i : p.inliers) in[i] = 0;
+      }
+    std::vector<int> kept;
+    for (int i : cyl.inliers) if (in[i]) kept.push_back(i);
+    std::sort(kept.begin(), kept.end());
+    // Its points outside the inlier band (and the other side's) are no seed for another.
+    std::vector<int> shadow;
+    for (int i : pool) {
+      const Vec3 v = cx.f.points[i].cast<double>() - cyl.m.c;
+      const double t = v.dot(cyl.m.a);
+      if ((v - t * cyl.m.a).norm() < cyl.m.r + 2 * cx.o.thin_band) shadow.push_back(i);
+    }
+    pool = Minus(pool, shadow);
+    if (static_cast<int>(kept.size()) < cx.o.min_inliers) continue;
+    cyl.inliers = std::move(kept);
+    int group = -1;
+    for (std::size_t g = 0; g < prims->size(); ++g)
+      for (std::size_t j = 0; j < (*prims)[g].size();) {
+        const auto& p = (*prims)[g][j];
+        std::size_t covered = 0;
+        for (int i : p.inliers) covered += in[i];
+        if (p.plane() && 2 * covered >= p.inliers.size()) {
+          if (group < 0) group = static_cast<int>(g);
+          (*prims)[g].erase((*prims)[g].begin() + j);
+          (*extra)[g].erase((*extra)[g].begin() + j);
+        } else {
+          ++j;
+        }
+      }
+    cyl.segment = seg.segment[cyl.inliers[0]];
+    geometry::Primitive p;
+    if (!ToPrimitive(cx, cyl, up, &p)) continue;
+    if (group < 0) group = 0;
+    if (prims->empty()) { prims->emplace_back(); extra->emplace_back(); }
+    (*prims)[group].push_back(std::move(p));
+    (*extra)[group].emplace_back();
+  }
+}
+
 }  // namespace
 
 Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& seg,
@@ -834,6 +1159,7 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
     }
   }
   if (use_patch) CurvedSegments(cx, seg, members, up, &prims, &extra);
+  if (o.method == PrimitiveMethod::kFit && o.thin_cylinders && o.fit_cylinders) ThinCylinders(cx, seg, up, &prims, &extra);
   PrimitiveSet out;
   out.label.assign(frame.points.size(), -1);
   for (std::size_t g = 0; g < prims.size(); ++g)

@@ -1,15 +1,19 @@
-// The perception pipeline on simulated frames (issue 8, "done when"): on the
-// clear-path world it finds the floor with Support, the pipe as a cylinder
-// of its true radius, and the fixed box's faces as planes. Primitives are
-// matched to world bodies through the frame's labels (majority of the input
-// points each primitive covers).
+// The perception pipeline on simulated frames (issue 8, "done when"; issue 10,
+// thin cylinders): on the clear-path world it finds the floor with Support,
+// the pipe as a cylinder of its true radius, and the fixed box's faces as
+// planes; on the walkman world the horizontal pipe T1, in one head view and
+// in all head views registered. Primitives are matched to world bodies
+// through the frame's labels (majority of the input points each primitive
+// covers); expected radii and axes come from the world file's geoms.
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <map>
 
 #include "afford/hierarchy/engine.h"
 #include "afford/perception/pipeline.h"
+#include "afford/perception/registration.h"
 #include "afford/sim/camera.h"
 
 namespace afford::sim {
@@ -22,14 +26,27 @@ struct Simulated {
   std::vector<int> label_of_primitive;  // majority label of its points
 };
 
+// One head view ("" = every head view, registered as src/evaluation/kitchen.cc
+// does: perception::Register, 2 cm voxel grid, region segmentation, up = z).
 Simulated Perceive(const char* world_name, const char* view) {
   auto w = World::Load(std::string(AFFORD_DATA_DIR) + "/worlds/" + world_name + ".xml");
   EXPECT_TRUE(w.ok()) << w.message();
-  CameraOptions o;
-  o.seed = 1;
-  auto cloud = Capture(*w, *w->CameraPose(view), o);
+  CaptureRequest q;
+  q.view = view;
+  q.camera_options.seed = 1;
+  q.camera_options.threads = 1;
+  auto views = CaptureViews(*w, q);
+  EXPECT_TRUE(views.ok()) << views.message();
+  std::vector<perception::Cloud> clouds;
+  for (auto& v : *views) clouds.push_back(std::move(v.cloud));
+  auto cloud = perception::Register(std::move(clouds), {});
   EXPECT_TRUE(cloud.ok()) << cloud.message();
   auto opts = perception::DefaultOptions();
+  if (!cloud->organized()) {
+    opts.preprocess.voxel_leaf = 0.02;
+    opts.segmentation.method = perception::SegmentationMethod::kRegion;
+    opts.up = Eigen::Vector3d::UnitZ();
+  }
   opts.threads = 1;
   auto per = perception::Perceive(*cloud, opts);
   EXPECT_TRUE(per.ok()) << per.message();
@@ -46,13 +63,48 @@ Simulated Perceive(const char* world_name, const char* view) {
   return s;
 }
 
+// A cylinder geom of the world: its label, radius and world axis.
+struct TrueCylinder {
+  int label = 0;
+  double radius = 0;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+};
+
+TrueCylinder FindCylinder(const World& w, const char* geom) {
+  const mjModel* m = w.model();
+  const int g = mj_name2id(m, mjOBJ_GEOM, geom);
+  EXPECT_GE(g, 0) << "no geom " << geom;
+  if (g < 0) return {};
+  EXPECT_EQ(m->geom_type[g], mjGEOM_CYLINDER) << geom;
+  const mjtNum* R = w.data()->geom_xmat + 9 * g;  // row-major; z axis = third column
+  return {w.GeomLabel(g), m->geom_size[3 * g], Eigen::Vector3d(R[2], R[5], R[8]).normalized()};
+}
+
+// The pipe's cylinders: the one closest in radius must be within 20 % of the
+// true radius and within 10° of its axis. Prints what covers the pipe when none is.
+void ExpectPipeCylinder(const Simulated& s, const TrueCylinder& t) {
+  const geometry::Cylinder* best = nullptr;
+  std::string seen;
+  for (std::size_t k = 0; k < s.per.primitives.size(); ++k) {
+    if (s.label_of_primitive[k] != t.label) continue;
+    const auto& p = s.per.primitives[k];
+    seen += " " + std::string(p.plane() ? "plane" : p.cylinder() ? "cylinder" : "sphere") + "(" +
+            std::to_string(p.inliers.size()) + ")";
+    if (const auto* c = p.cylinder(); c && (!best || std::abs(c->radius - t.radius) < std::abs(best->radius - t.radius)))
+      best = c;
+  }
+  ASSERT_NE(best, nullptr) << "no cylinder on the pipe's points; there:" << seen;
+  EXPECT_LT(std::abs(best->radius - t.radius), 0.2 * t.radius)
+      << "radius " << best->radius << " (true " << t.radius << "); there:" << seen;
+  const double angle = std::acos(std::min(1.0, std::abs(best->axis.dot(t.axis)))) * 180 / M_PI;
+  EXPECT_LT(angle, 10.0) << "axis off by " << angle << " deg; there:" << seen;
+}
+
 TEST(SimPerceptionTest, ClearPathFloorPipeAndBox) {
   Simulated s = Perceive("clear-path", "head_center");
-  const int floor = 1, pipe = s.world.bodies()[s.world.BodyId("pipe")].label,
-            box = s.world.bodies()[s.world.BodyId("fixed_box")].label;
+  const int floor = 1, box = s.world.bodies()[s.world.BodyId("fixed_box")].label;
   int floor_primitive = -1;
   bool box_top = false, box_side = false;
-  std::vector<double> pipe_radii;
   for (std::size_t k = 0; k < s.per.primitives.size(); ++k) {
     const auto& p = s.per.primitives[k];
     if (const auto* plane = p.plane()) {
@@ -61,7 +113,6 @@ TEST(SimPerceptionTest, ClearPathFloorPipeAndBox) {
       if (s.label_of_primitive[k] == box && up > 0.98) box_top = true;
       if (s.label_of_primitive[k] == box && std::abs(up) < 0.2) box_side = true;
     }
-    if (const auto* c = p.cylinder(); c && s.label_of_primitive[k] == pipe) pipe_radii.push_back(c->radius);
   }
   ASSERT_GE(floor_primitive, 0) << "no floor plane among " << s.per.primitives.size() << " primitives";
   EXPECT_TRUE(box_top) << "the fixed box's top is not a plane";
@@ -80,17 +131,23 @@ TEST(SimPerceptionTest, ClearPathFloorPipeAndBox) {
   ASSERT_TRUE(eval.ok()) << eval.message();
   EXPECT_GT(eval->results[0].stats[h->Find("Support")].above_half, 0u);
 
-  if (pipe_radii.empty()) {
-    int planes = 0, others = 0;
-    for (std::size_t k = 0; k < s.per.primitives.size(); ++k)
-      if (s.label_of_primitive[k] == pipe) (s.per.primitives[k].plane() ? planes : others)++;
-    GTEST_SKIP() << "waiting for issue 10 (perception misses the 5 cm pipe on simulated frames; "
-                    "branch percep): no cylinder on the pipe's points (" << planes << " planes, " << others
-                 << " other primitives there)";
-  }
-  double best = 1e9;
-  for (double r : pipe_radii) best = std::min(best, std::abs(r - 0.025));
-  EXPECT_LT(best, 0.01) << "pipe radius off by " << best << " m (true 0.025 m)";
+  ExpectPipeCylinder(s, FindCylinder(s.world, "pipe_tube"));
+}
+
+TEST(SimPerceptionTest, WalkmanPipeOneView) {
+  Simulated s = Perceive("walkman", "head_front");
+  ExpectPipeCylinder(s, FindCylinder(s.world, "T1_tube"));
+}
+
+TEST(SimPerceptionTest, WalkmanPipeRegisteredViews) {
+  Simulated s = Perceive("walkman", "");
+  ASSERT_FALSE(s.cloud.organized());
+  ExpectPipeCylinder(s, FindCylinder(s.world, "T1_tube"));
+}
+
+TEST(SimPerceptionTest, ClearPathPipeRegisteredViews) {
+  Simulated s = Perceive("clear-path", "");
+  ExpectPipeCylinder(s, FindCylinder(s.world, "pipe_tube"));
 }
 
 }  // namespace

@@ -53,6 +53,24 @@ struct PrimitiveOptions {
   // model explains this share of its points (and no fewer than the patches'
   // primitives did).
   double curved_segment_share = 0.9;
+  // fit: thin cylinders (pipes, bars, handles) that break into narrow strips
+  // or small segments: a RANSAC search (oriented point pairs) over the points
+  // no primitive explains and the inliers of planes at most 2 · thin_max_radius
+  // wide. A cylinder of radius thin_min_radius..thin_max_radius is kept when its
+  // connected inliers (within min(tolerance, thin_band), normals
+  // pointing away from the axis) span ≥ thin_elongation · radius along it; it
+  // replaces the narrow planes it covers by half or more.
+  bool thin_cylinders = true;
+  double thin_min_radius = 0.015, thin_max_radius = 0.07;  // m
+  double thin_band = 0.008;  // m (the band must not grow with the radius: it would favour larger ones)
+  double thin_elongation = 6;
+  // ... and when the RMS of its residuals (m at 1 m, as the tolerances) is at
+  // most thin_noise_factor × Frame::noise (at least 1 mm; thin_band / 2 when
+  // the noise is not measured): two planes meeting at a box edge are no pipe.
+  double thin_noise_factor = 3;
+  // ... and when one plane through its inliers has ≥ thin_plane_ratio × its
+  // residual RMS (the curvature is seen, not a flat stretch fitted by a large radius).
+  double thin_plane_ratio = 1.4;
   // Plane boundary polygon: the concave hull (PCL ConcaveHull, alpha
   // `hull_alpha`) of the projected inliers (SPEC §5); false: the convex hull.
   bool concave_boundary = true;
