@@ -239,8 +239,9 @@ TEST(RealDataTest, IcpRecoversAKnownPoseErrorOnARealScan) {
 // measured noise is ~0, so the fit tolerance drops from Kinect's 1 cm to
 // 2 mm (at 1 m) and the 12 cm ball is a sphere of its true size (at 1 cm
 // tolerance·range² it was a plane, and the box a 24 cm sphere); the box's
-// 30 × 40 cm side face has its true extents. (The 5 cm pipe is not yet found
-// as a cylinder: docs/RESULTS.md, "Perception that generalises".)
+// 30 × 40 cm side face has its true extents; the pipe (radius 5 cm, lying
+// along y: floor-objects.xml, euler 90 0 −20) is one cylinder of its true
+// radius (the thin-cylinder pass, primitives.h).
 TEST(RealDataTest, NoiseFreeSimulatedFrameGivesTrueSizes) {
   const std::string file = kShared + "/sim/floor-objects.pcd";
   if (!fs::exists(file)) GTEST_SKIP() << file << " missing";
@@ -248,9 +249,13 @@ TEST(RealDataTest, NoiseFreeSimulatedFrameGivesTrueSizes) {
   ASSERT_TRUE(cloud.ok()) << cloud.message();
   auto p = Perceive(*cloud, DefaultOptions());
   ASSERT_TRUE(p.ok()) << p.message();
-  int spheres = 0;
+  int spheres = 0, pipes = 0;
   bool side_face = false;
   for (const auto& q : p->primitives) {
+    if (const auto* c = q.cylinder(); c && std::abs(c->radius - 0.05) < 0.01) {
+      ++pipes;
+      EXPECT_GT(std::abs(c->axis.y()), std::cos(10.0 * M_PI / 180)) << c->axis.transpose();
+    }
     if (const auto* s = q.sphere()) {
       ++spheres;
       EXPECT_NEAR(s->radius, 0.12, 0.01);
@@ -268,6 +273,7 @@ TEST(RealDataTest, NoiseFreeSimulatedFrameGivesTrueSizes) {
     if (std::abs(hi - lo - 0.30) < 0.01 && std::abs(zhi - zlo - 0.40) < 0.01) side_face = true;
   }
   EXPECT_EQ(spheres, 1);
+  EXPECT_EQ(pipes, 1);
   EXPECT_TRUE(side_face);
 }
 
