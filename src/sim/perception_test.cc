@@ -63,7 +63,8 @@ Simulated Perceive(const char* world_name, const char* view) {
   return s;
 }
 
-// A cylinder geom of the world: its label, radius and world axis.
+// A cylinder (or capsule: a pipe the hands can hold) geom of the world: its
+// label, radius and world axis.
 struct TrueCylinder {
   int label = 0;
   double radius = 0;
@@ -75,7 +76,7 @@ TrueCylinder FindCylinder(const World& w, const char* geom) {
   const int g = mj_name2id(m, mjOBJ_GEOM, geom);
   EXPECT_GE(g, 0) << "no geom " << geom;
   if (g < 0) return {};
-  EXPECT_EQ(m->geom_type[g], mjGEOM_CYLINDER) << geom;
+  EXPECT_TRUE(m->geom_type[g] == mjGEOM_CYLINDER || m->geom_type[g] == mjGEOM_CAPSULE) << geom;
   const mjtNum* R = w.data()->geom_xmat + 9 * g;  // row-major; z axis = third column
   return {w.GeomLabel(g), m->geom_size[3 * g], Eigen::Vector3d(R[2], R[5], R[8]).normalized()};
 }
