@@ -26,14 +26,8 @@ std::vector<SceneCatalog::NodeInfo> NodeInfos(const hierarchy::Hierarchy& h) {
 
 hierarchy::PairObservation ToPair(const Observation& o) {
   hierarchy::PairObservation p{};
-  for (int k = 0; k < 3; ++k) {
-    p.t1[k] = o.pose.t[k];
-    p.t2[k] = o.pose2.t[k];
-  }
-  for (int k = 0; k < 4; ++k) {
-    p.q1[k] = o.pose.q[k];
-    p.q2[k] = o.pose2.q[k];
-  }
+  p.x1 = o.pose;
+  p.x2 = o.pose2;
   p.outcome = o.outcome;
   p.eta = o.eta;
   p.kernel = o.kernel;

@@ -962,8 +962,9 @@ struct PairStage {
                   const std::size_t ci = s.contact_of(i), cj = s.contact_of(j);
                   const float ti[3] = {s.cx[ci], s.cy[ci], s.cz[ci]}, tj[3] = {s.cx[cj], s.cy[cj], s.cz[cj]};
                   const float qi[4] = {s.qw[i], s.qx[i], s.qy[i], s.qz[i]}, qj[4] = {s.qw[j], s.qx[j], s.qy[j], s.qz[j]};
-                  const float k1 = belief::Kernel(o.kernel, ti, qi, o.t1, o.q1) * belief::Kernel(o.kernel, tj, qj, o.t2, o.q2);
-                  const float k2 = belief::Kernel(o.kernel, ti, qi, o.t2, o.q2) * belief::Kernel(o.kernel, tj, qj, o.t1, o.q1);
+                  const float *t1 = o.x1.t.data(), *q1 = o.x1.q.data(), *t2 = o.x2.t.data(), *q2 = o.x2.q.data();
+                  const float k1 = belief::Kernel(o.kernel, ti, qi, t1, q1) * belief::Kernel(o.kernel, tj, qj, t2, q2);
+                  const float k2 = belief::Kernel(o.kernel, ti, qi, t2, q2) * belief::Kernel(o.kernel, tj, qj, t1, q1);
                   const auto r = belief::Dempster(Mass{b[q], d[q]}, belief::SpreadObservation(std::max(k1, k2), o.outcome, o.eta));
                   b[q] = r.m.b;
                   d[q] = r.m.d;

@@ -169,10 +169,10 @@ TEST_F(Fixture, PairObservationsSpreadOverNearbyPairs) {
   e.pair.resize(h.nodes().size());
   PairObservation obs;
   const auto x1 = s.Pose(best.i), x2 = s.Pose(best.j);
-  for (int k = 0; k < 3; ++k) { obs.t1[k] = float(x1.translation()[k]); obs.t2[k] = float(x2.translation()[k]); }
+  for (int k = 0; k < 3; ++k) { obs.x1.t[k] = float(x1.translation()[k]); obs.x2.t[k] = float(x2.translation()[k]); }
   const Eigen::Quaterniond q1(x1.linear()), q2(x2.linear());
-  obs.q1[0] = float(q1.w()); obs.q1[1] = float(q1.x()); obs.q1[2] = float(q1.y()); obs.q1[3] = float(q1.z());
-  obs.q2[0] = float(q2.w()); obs.q2[1] = float(q2.x()); obs.q2[2] = float(q2.y()); obs.q2[3] = float(q2.z());
+  obs.x1.q = {float(q1.w()), float(q1.x()), float(q1.y()), float(q1.z())};
+  obs.x2.q = {float(q2.w()), float(q2.x()), float(q2.y()), float(q2.z())};
   obs.outcome = {0.f, 1.f};
   obs.eta = 0.9f;
   e.pair[bh] = {obs};

@@ -55,6 +55,7 @@
 #include <vector>
 
 #include "afford/belief/belief.h"
+#include "afford/core/pose.h"
 #include "afford/core/result.h"
 #include "afford/geometry/primitive.h"
 #include "afford/hierarchy/embodiment.h"
@@ -81,10 +82,7 @@ std::string_view ToString(Source s);
 Result<Source> SourceFromString(std::string_view s);
 
 // An end-effector pose X_WE: position t (m, world) and rotation q = (w, x, y, z).
-struct Pose {
-  std::array<float, 3> t{0, 0, 0};
-  std::array<float, 4> q{1, 0, 0, 0};
-};
+using Pose = afford::Pose;
 
 enum class RegionShape { kPrimitive, kSphere, kBox };
 std::string_view ToString(RegionShape s);  // "primitive", "sphere", "box"

@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "afford/belief/belief.h"
+#include "afford/core/pose.h"
 #include "afford/core/result.h"
 #include "afford/geometry/primitive.h"
 #include "afford/hierarchy/embodiment.h"
@@ -86,7 +87,7 @@ struct EvaluationOptions {
 // A selective observation on a pair node, spread by the product of the two
 // pose kernels (the better of the two pairings x1↔ref1/x2↔ref2 or swapped).
 struct PairObservation {
-  float t1[3], q1[4], t2[3], q2[4];
+  Pose x1, x2;  // the pair's two poses (W)
   belief::Mass outcome;  // (b0, d0)
   float eta = 0.7f;
   belief::KernelOptions kernel;
