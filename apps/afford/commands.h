@@ -17,5 +17,6 @@ int EvalTable42(int argc, char** argv);       // afford eval table42    (cmd_eva
 int EvalCeilings(int argc, char** argv);      // afford eval ceilings   (cmd_eval_ceilings.cc)
 int SimCapture(int argc, char** argv);        // afford sim capture     (cmd_sim_capture.cc)
 int SimValidate(int argc, char** argv);       // afford sim validate    (cmd_sim_validate.cc)
+int Run(int argc, char** argv);               // afford run SCENARIO    (cmd_run.cc)
 
 }  // namespace afford::cmd

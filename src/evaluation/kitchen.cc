@@ -276,12 +276,7 @@ Result<Setup> Capture(const Options& o, Report* rep) {
   sim::CaptureRequest q;
   q.camera_options.seed = o.seed;
   q.camera_options.threads = o.threads;
-  auto views = sim::CaptureViews(*world, q);
-  if (!views) return views.error();
-  std::vector<perception::Cloud> clouds;
-  for (auto& v : *views) clouds.push_back(std::move(v.cloud));
-  rep->views = clouds.size();
-  auto merged = perception::Register(std::move(clouds), {});
+  auto merged = sim::CaptureRegistered(*world, q, &rep->views);
   if (!merged) return merged.error();
   s.cloud = std::move(*merged);
   rep->points = s.cloud.finite();
@@ -295,11 +290,7 @@ Result<Setup> Capture(const Options& o, Report* rep) {
 
 Result<Scene> PerceiveScene(const std::string& name, const Setup& s, const Options& o) {
   const auto t0 = Clock::now();
-  perception::PipelineOptions po = perception::DefaultOptions();
-  po.preprocess.voxel_leaf = 0.02;  // a registered cloud is unorganized: PCL's 2 cm grid
-  po.segmentation.method = perception::SegmentationMethod::kRegion;
-  po.up = Eigen::Vector3d::UnitZ();
-  po.threads = o.threads;
+  const perception::PipelineOptions po = perception::RegisteredSceneOptions(o.threads);
   auto p = name == "world" ? perception::PerceiveFromLabels(s.cloud, po) : perception::Perceive(s.cloud, po);
   if (!p) return Fail(name, " segmentation: ", p.message());
   Scene sc;

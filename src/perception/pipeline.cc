@@ -60,6 +60,15 @@ PipelineOptions ThesisOptions() {
   return o;
 }
 
+PipelineOptions RegisteredSceneOptions(int threads) {
+  PipelineOptions o = DefaultOptions();
+  o.preprocess.voxel_leaf = 0.02;  // a registered cloud is unorganized: PCL's 2 cm grid
+  o.segmentation.method = SegmentationMethod::kRegion;
+  o.up = Eigen::Vector3d::UnitZ();
+  o.threads = threads;
+  return o;
+}
+
 Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::string* note) {
   if (Status s = in.Validate(); !s) return s.error();
   internal::QuietPcl();

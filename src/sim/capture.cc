@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "afford/sim/camera.h"
+#include "afford/perception/registration.h"
 
 namespace afford::sim {
 namespace {
@@ -128,6 +129,15 @@ Result<std::vector<View>> CaptureViews(const World& world, const CaptureRequest&
     views.push_back({names[k], std::move(*cloud)});
   }
   return views;
+}
+
+Result<perception::Cloud> CaptureRegistered(const World& world, const CaptureRequest& request, std::size_t* views) {
+  auto v = CaptureViews(world, request);
+  if (!v) return v.error();
+  std::vector<perception::Cloud> clouds;
+  for (auto& x : *v) clouds.push_back(std::move(x.cloud));
+  if (views) *views = clouds.size();
+  return perception::Register(std::move(clouds), {});
 }
 
 Status WriteCapture(const World& world, const std::vector<View>& views, const std::string& dir, bool images,

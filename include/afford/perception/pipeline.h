@@ -40,6 +40,10 @@ struct PipelineOptions {
 // Default options for organized clouds (fast path) and the thesis reference.
 PipelineOptions DefaultOptions();    // organized segmentation + fit (data/presets/default.json)
 PipelineOptions ThesisOptions();     // voxel 2 cm, k-NN normals, LCCP, Algorithm 1, 1 thread
+// Registered (unorganized) scenes of several simulated head views: the
+// default preset on PCL's 2 cm voxel grid, region segmentation, up = +z
+// (the kitchen experiment and the autonomous strategies).
+PipelineOptions RegisteredSceneOptions(int threads = 0);
 
 struct StageTimes {
   double preprocess_ms = 0, segment_ms = 0, primitives_ms = 0;

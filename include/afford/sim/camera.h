@@ -114,6 +114,12 @@ struct CaptureRequest {
 // "W: no head views (cameras named head*)", and Capture's.
 Result<std::vector<View>> CaptureViews(const World& world, const CaptureRequest& request);
 
+// Captures the requested views and registers them into one cloud in W
+// (perception::Register, default options; one view stays organized).
+// `views` (optional) receives the number of views. Errors: CaptureViews'.
+Result<perception::Cloud> CaptureRegistered(const World& world, const CaptureRequest& request,
+                                            std::size_t* views = nullptr);
+
 // Writes views as DIR/<name>.pcd (binary, SPEC §11 frame), DIR/<name>.png
 // when `images`, DIR/labels.json (label → body/geom names, per view the
 // pose and file) and DIR/views.json. DIR is created.
