@@ -134,13 +134,27 @@ void Program::Press(const ActionRequest& q, bool support) {
   const Eigen::Vector3d z = q.X_WE.R.col(2);
   const RigidPose from = h_->Pose(0);
   const double travel = lim_.support_yield + 0.05;
+  // Press until the force is reached, then hold still for settle_time: a
+  // surface that bears it keeps pushing back (reached); one that gives way
+  // (a free door leaf: the force was the spike of setting it in motion)
+  // lets go, and the press goes on over the rest of the travel.
   bool reached = false;
-  m_.Move({0}, [&](int, double s) { RigidPose T = from; T.t += s * travel * z; return T; }, travel / opt_.act_speed,
-       [&] { return reached = -m_.Force(0).dot(z) >= force; });
-  if (m_.aborted()) return;
-  if (reached)
-    for (int k = m_.Steps(opt_.settle_time); k > 0; --k)
+  double done = 0;  // travel so far (m)
+  while (!reached && done < travel - 1e-9) {
+    bool hit = false;
+    const double start = done;
+    m_.Move({0}, [&](int, double s) { RigidPose T = from; T.t += (start + s * (travel - start)) * z; return T; },
+            (travel - start) / opt_.act_speed, [&] { return hit = -m_.Force(0).dot(z) >= force; });
+    if (m_.aborted()) return;
+    done = std::clamp((h_->Pose(0).t - from.t).dot(z), start + 1e-4, travel);
+    if (!hit) break;
+    double held = force;
+    for (int k = m_.Steps(opt_.settle_time); k > 0; --k) {
       if (!m_.Step()) return;
+      held = std::min(held, -m_.Force(0).dot(z));
+    }
+    reached = held >= 0.5 * force;
+  }
   h_->Contacts(0, &cs_);
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
   for (const auto& k : cs_)

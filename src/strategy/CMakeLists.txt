@@ -10,5 +10,5 @@ afford_add_library(strategy
     clear_path.cc
     pilot.cc
   DEPS afford::oac afford::sim_validate afford::perception afford::fusion afford::memory
-       mujoco::mujoco nlohmann_json::nlohmann_json)
+       nlohmann_json::nlohmann_json)
 afford_add_test(strategy_test SOURCES strategy_test.cc DEPS afford::strategy LABELS sim)

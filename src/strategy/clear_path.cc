@@ -19,7 +19,7 @@ namespace {
 // |y| ≤ half_width — ARMAR-III's platform (about 0.7 m wide) with room on
 // either side.
 struct Corridor {
-  double length = 2.5, half_width = 0.5;
+  double length = 2.0, half_width = 0.5;
   bool Contains(const sim::RigidPose& base, const Eigen::Vector3d& p) const {
     const Eigen::Vector3d q = base.inverse() * p;
     return q.x() > 0 && q.x() <= length && std::fabs(q.y()) <= half_width;

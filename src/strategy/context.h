@@ -43,6 +43,7 @@ struct Carried {
   geometry::PrimitiveType type = geometry::PrimitiveType::kPlane;
 };
 inline constexpr double kMatch = 0.15;  // m
+inline constexpr double kTie = 0.02;    // E: proposals this close to the best are equally good
 
 class Context {
  public:
@@ -68,14 +69,18 @@ class Context {
   Result<std::vector<oac::ProposalGroup>> Propose(const std::vector<std::string>& oacs, int primitive = 0,
                                                   bool reach = true, int top_k = 5);
   // The best reachable proposal of (oac, primitive) (among those `keep`
-  // accepts, when given); when nothing is reachable from here, the base is
-  // placed by PlaceBase in front of the best proposal the belief has
-  // anywhere (its contact point; a pair: their midpoint) and the proposals
+  // accepts, when given). Proposals within kTie of the best E count as
+  // equally good; of those, the one whose contact point (a pair: midpoint)
+  // is nearest `towards` (default: the primitive's centre) is taken — away
+  // from the surface's edges, where the hand meets the neighbours. When
+  // nothing is reachable from here, the base is placed by PlaceBase in front
+  // of the proposal the belief would choose anywhere and the proposals are
   // asked again (the base stays there only when that helped). nullopt with
   // `why` when nothing is proposed.
   using Keep = std::function<bool(const oac::Proposal&)>;
   Result<std::optional<Choice>> Choose(const std::string& oac, int primitive, std::string* why,
-                                       const Keep& keep = nullptr);
+                                       const Keep& keep = nullptr,
+                                       const std::optional<Eigen::Vector3d>& towards = std::nullopt);
   // Runs a choice at its proposal's poses (or explicit ones) and records the step.
   Result<Step> Execute(const Choice& c, const std::map<std::string, double>& parameters = {},
                        const std::vector<sim::RigidPose>& poses = {}, bool force = false);

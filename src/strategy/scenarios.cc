@@ -100,10 +100,12 @@ Status Door(Context& c) {
     int primitive;
     Context::Keep keep;
     std::string what;
+    std::optional<Eigen::Vector3d> towards;
   };
   std::vector<Leaf> leaves;
   if (cand->size() >= 2) {
-    for (int k = 0; k < 2; ++k) leaves.push_back({(*cand)[k].primitive, nullptr, Describe(*c.Primitive((*cand)[k].primitive))});
+    for (int k = 0; k < 2; ++k)
+      leaves.push_back({(*cand)[k].primitive, nullptr, Describe(*c.Primitive((*cand)[k].primitive)), std::nullopt});
     c.Say("Lean detected on " + std::to_string(cand->size()) + " surfaces; validating the two nearest (the leaves)");
   } else {
     const geometry::Primitive& p = *c.Primitive(cand->front().primitive);
@@ -115,8 +117,13 @@ Status Door(Context& c) {
     auto side = [start, mid, quarter](double sign) {
       return [=](const oac::Proposal& q) { return sign * ((start.inverse() * q.X.front().t).y() - mid) >= quarter; };
     };
-    leaves.push_back({p.id, side(+1), "left half of " + Describe(p)});
-    leaves.push_back({p.id, side(-1), "right half of " + Describe(p)});
+    auto middle = [&](double y) {  // the middle of a half, at the surface centre's height
+      Eigen::Vector3d q = start.inverse() * p.box.center;
+      q.y() = y;
+      return std::optional<Eigen::Vector3d>(start * q);
+    };
+    leaves.push_back({p.id, side(+1), "left half of " + Describe(p), middle(mid + 0.5 * (hi - mid))});
+    leaves.push_back({p.id, side(-1), "right half of " + Describe(p), middle(mid - 0.5 * (mid - lo))});
     c.Say("Lean detected on one surface, " + Describe(p) + Fmt(", %.2f m wide", hi - lo) +
           ": validating its left and right halves (the leaves)");
   }
@@ -124,7 +131,7 @@ Status Door(Context& c) {
   std::string notes;
   for (const Leaf& l : leaves) {
     std::string why;
-    auto ch = c.Choose("validate-lean", l.primitive, &why, l.keep);
+    auto ch = c.Choose("validate-lean", l.primitive, &why, l.keep, l.towards);
     if (!ch) return ch.error();
     if (!*ch) {
       notes += "; " + l.what + ": no reachable proposal (" + why + ")";

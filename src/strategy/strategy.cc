@@ -171,14 +171,25 @@ std::string Explain(const oac::ProposalGroup& g) {
 }  // namespace
 
 Result<std::optional<Choice>> Context::Choose(const std::string& oac, int primitive, std::string* why,
-                                              const Keep& keep) {
-  const int top_k = keep ? 200 : 5;
+                                              const Keep& keep, const std::optional<Eigen::Vector3d>& towards) {
+  constexpr int top_k = 1 << 20;  // every survivor: ties and `keep` look past the first few
   const std::optional<Choice> none;
+  const geometry::Primitive* prim = Primitive(primitive);
+  const Eigen::Vector3d goal = towards ? *towards : prim ? prim->box.center : base_.t;
   auto first = [&](const std::vector<oac::ProposalGroup>& gs) -> const oac::Proposal* {
     if (gs.empty()) return nullptr;
-    for (const auto& p : gs.front().proposals)
-      if (!keep || keep(p)) return &p;
-    return nullptr;
+    const oac::Proposal* best = nullptr;
+    double dbest = 0, top = -1;
+    for (const auto& p : gs.front().proposals) {
+      if ((keep && !keep(p)) || p.X.empty()) continue;
+      if (top < 0) top = p.e;
+      if (p.e < top - kTie) break;  // best first: the rest are worse
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& X : p.X) c += X.t / static_cast<double>(p.X.size());
+      const double d = (c - goal).norm();
+      if (!best || d < dbest) best = &p, dbest = d;
+    }
+    return best;
   };
   auto groups = Propose({oac}, primitive, true, top_k);
   if (!groups) return groups.error();

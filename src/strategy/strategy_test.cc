@@ -36,7 +36,7 @@ Report RunScenario(const std::string& scenario, std::uint64_t seed = 1, const st
   o.out = TempDir(scenario + (pilot.empty() ? "" : "_pilot"));
   o.threads = 2;
   o.print = [](const std::string& l) { std::printf("  | %s\n", l.c_str()); };
-  auto r = Run(o);
+  auto r = strategy::Run(o);
   EXPECT_TRUE(r.ok()) << r.message();
   if (!r.ok()) return {};
   for (const char* f : {"report.json", "memory.db", "topview.svg"}) EXPECT_TRUE(fs::exists(o.out + "/" + f)) << f;
@@ -145,7 +145,7 @@ TEST(StrategyTest, PlacedBaseReachesTheTarget) {
   auto robot = hierarchy::LoadEmbodiment("armar3");
   ASSERT_TRUE(robot.ok());
   const sim::RigidPose start;
-  for (const Eigen::Vector3d c : {Eigen::Vector3d(2.0, 1.0, 1.0), Eigen::Vector3d(-1.5, 0.2, 0.9),
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(2.0, 1.0, 1.0), Eigen::Vector3d(-1.5, 0.2, 0.9),
                                   Eigen::Vector3d(1.1, 0.0, 0.5)}) {
     const sim::RigidPose b = PlaceBase(c, robot->reach, start);
     EXPECT_NEAR(b.t.z(), start.t.z(), 1e-12);
@@ -199,7 +199,7 @@ TEST(StrategyTest, BadInputWritesNothing) {
     o.robot = robot;
     o.pilot = pilot;
     o.out = TempDir("bad");
-    auto r = Run(o);
+    auto r = strategy::Run(o);
     ASSERT_FALSE(r.ok()) << scenario;
     EXPECT_NE(r.message().find(expect), std::string::npos) << r.message();
     EXPECT_FALSE(fs::exists(o.out)) << "wrote " << o.out;
