@@ -28,7 +28,7 @@ int Run(int argc, char** argv) {
   p.Integer("--seed", "N", "camera noise seed (default 1)", &seed);
   p.Option("--pilot", "FILE", "walkman: run this pilot script (afford.pilot-script/1) instead", &o.pilot);
   p.Repeated("--oacs", "PATH", "extra OAC files or folders (afford.oac/1)", &o.oacs);
-  p.Integer("--max-attempts", "N", "executed OACs at most (default 10)", &attempts);
+  p.Integer("--max-attempts", "N", "executed OACs at most (default 25)", &attempts);
   p.Integer("--threads", "N", "capture and perception threads, 0 = all cores (default 0)", &threads);
   p.Option("--out", "DIR", "output folder (created)", &o.out, true);
   if (int rc = p.Parse(argc, argv)) return cli::Done(rc);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "context.h"
 
@@ -26,14 +27,23 @@ struct Corridor {
   }
 };
 
-// What validating and removing an affordance means.
+// What validating and removing an affordance means. Pushing clears the path
+// only along the floor: Push poses whose grasp direction (the push) is within
+// 30° of horizontal (pressing down into a seat or up under a top moves
+// nothing out of the way).
 struct Removal {
   const char* affordance;
   const char* validate;
   const char* remove;
+  bool horizontal;
 };
-constexpr Removal kLift{"Lift", "validate-lift", "remove"};
-constexpr Removal kPush{"Push", "validate-push", "push-away"};
+bool Horizontal(const oac::Proposal& p) {
+  for (const auto& X : p.X)
+    if (std::fabs(X.R.col(2).z()) > 0.5) return false;
+  return true;
+}
+constexpr Removal kLift{"Lift", "validate-lift", "remove", false};
+constexpr Removal kPush{"Push", "validate-push", "push-away", true};
 
 // A primitive given up on (refuted or unreachable), remembered across
 // perceptions by its place.
@@ -49,21 +59,26 @@ struct Target {
   double e = 0, distance = 0;
 };
 
-// Best E per primitive of an OAC's proposals, as the belief has it.
-Result<std::map<int, double>> BestByPrimitive(Context& c, const char* oac) {
-  auto groups = c.Propose({oac}, 0, /*reach=*/false, 1);
+// Best E per primitive of an OAC's proposals (those `how` accepts), as the
+// belief has it.
+Result<std::map<int, double>> BestByPrimitive(Context& c, const Removal& how, const char* oac) {
+  auto groups = c.Propose({oac}, 0, /*reach=*/false, how.horizontal ? 1 << 20 : 1);
   if (!groups) return groups.error();
   std::map<int, double> e;
   for (const auto& g : *groups)
-    if (!g.proposals.empty()) e[g.primitive_id] = g.proposals.front().e;
+    for (const auto& p : g.proposals)
+      if (!how.horizontal || Horizontal(p)) {
+        e[g.primitive_id] = p.e;
+        break;
+      }
   return e;
 }
 
 // The closest movable primitive in the corridor not yet given up on.
 Result<std::optional<Target>> Closest(Context& c, const Corridor& corridor, const std::vector<Settled>& settled) {
-  auto lift = BestByPrimitive(c, kLift.validate);
+  auto lift = BestByPrimitive(c, kLift, kLift.validate);
   if (!lift) return lift.error();
-  auto push = BestByPrimitive(c, kPush.validate);
+  auto push = BestByPrimitive(c, kPush, kPush.validate);
   if (!push) return push.error();
   std::optional<Target> best;
   for (const auto& p : c.scene().primitives) {
@@ -112,8 +127,9 @@ Status ClearPath(Context& c) {
                   k.distance, k.how->affordance, k.e);
     c.Say(buf);
     auto give_up = [&]() { settled.push_back({p.type(), p.box.center, k.how->affordance}); };
+    const Context::Keep keep = k.how->horizontal ? Context::Keep(Horizontal) : nullptr;
     std::string why;
-    auto ch = c.Choose(k.how->validate, k.primitive, &why);
+    auto ch = c.Choose(k.how->validate, k.primitive, &why, keep);
     if (!ch) return ch.error();
     if (!*ch) {
       c.Say("  no reachable " + std::string(k.how->validate) + " pose: " + why);
@@ -131,7 +147,7 @@ Status ClearPath(Context& c) {
       give_up();
       continue;
     }
-    auto rm = c.Choose(k.how->remove, k.primitive, &why);
+    auto rm = c.Choose(k.how->remove, k.primitive, &why, keep);
     if (!rm) return rm.error();
     if (!*rm) {
       c.Say("  validated, but no reachable " + std::string(k.how->remove) + " pose: " + why);

@@ -43,7 +43,7 @@ struct RunOptions {
   std::string out;              // output folder (required; created)
   std::string pilot;            // walkman: a pilot script (afford.pilot-script/1) instead of the strategy
   std::vector<std::string> oacs;  // extra OAC files or folders (oac::Library::Load)
-  int max_attempts = 10;        // executed OACs at most (clear-path: validations and removals)
+  int max_attempts = 25;        // executed OACs at most (validations and executions together)
   int threads = 0;              // capture and perception (0 = all cores)
   // One line per decision as it happens ("validate-push on primitive 7 ...").
   std::function<void(const std::string&)> print;
