@@ -120,6 +120,8 @@ class Context {
 // Best E of an affordance node over the poses of primitive index i of a fused
 // scene (b + u/2), 0 when the node has no field there.
 double BestE(const fusion::FusedScene& f, const std::string& affordance, std::size_t i);
+// Distance of a pilot's click from a primitive (pilot.cc).
+double ClickDistance(const geometry::Primitive& p, const Eigen::Vector3d& q);
 // "primitive 7 (cylinder)" — the belief's own words for a primitive.
 std::string Describe(const geometry::Primitive& p);
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "afford/geometry/properties.h"
 #include "afford/io/primitives_json.h"
 #include "context.h"
 
@@ -100,6 +101,18 @@ Result<PilotCommand> ParseCommand(const json& j, const std::string& at) {
 
 }  // namespace
 
+namespace internal {
+
+// How far a click is from a primitive: from its solid (a plane's slab is
+// unbounded) and from its bounding box (the plane's extent), the larger.
+double ClickDistance(const geometry::Primitive& p, const Eigen::Vector3d& q) {
+  const Eigen::Vector3d local = p.box.axes.transpose() * (q - p.box.center);
+  const Eigen::Vector3d out = (local.cwiseAbs() - 0.5 * p.box.extents).cwiseMax(0.0);
+  return std::max(geometry::SolidDistance(p, q), out.norm());
+}
+
+}  // namespace internal
+
 Result<std::vector<PilotCommand>> ParsePilotScript(std::string_view text, std::string_view source) {
   json j = json::parse(text, nullptr, false);
   const std::string src(source);
@@ -144,7 +157,7 @@ Status Pilot(Context& c, const std::string& path) {
         selected = 0;
         double best = 1e9;
         for (const auto& p : c.scene().primitives) {
-          const double d = k.point ? (p.box.center - *k.point).norm() : (p.id == k.primitive ? 0 : 1e9);
+          const double d = k.point ? ClickDistance(p, *k.point) : (p.id == k.primitive ? 0 : 1e9);
           if (d < best) best = d, selected = p.id;
         }
         if (!selected) return fail(i, "no primitive " + std::to_string(k.primitive) + " in the latest scene");

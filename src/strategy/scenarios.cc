@@ -58,11 +58,18 @@ Status Valve(Context& c) {
   const double goal = M_PI / 2;
   double turned = 0;
   std::string last = "no reachable Bi-Turn pose pair";
+  // A pair whose grasp failed is not tried again; one that turned the valve is.
+  std::vector<std::pair<int, std::vector<std::size_t>>> failed;
+  const auto untried = [&](int primitive) {
+    return [&failed, primitive](const oac::Proposal& p) {
+      return std::find(failed.begin(), failed.end(), std::make_pair(primitive, p.poses)) == failed.end();
+    };
+  };
   while (turned < goal && c.attempts() < c.options().max_attempts) {
     std::optional<Choice> choice;
     for (const auto& k : *cand) {  // the best primitive with a reachable pair
       std::string why;
-      auto ch = c.Choose("bi-turn", k.primitive, &why);
+      auto ch = c.Choose("bi-turn", k.primitive, &why, untried(k.primitive));
       if (!ch) return ch.error();
       if (*ch) {
         choice = *ch;
@@ -73,7 +80,10 @@ Status Valve(Context& c) {
     if (!choice) return c.Finish(false, last);
     auto st = c.Execute(*choice);
     if (!st) return st.error();
-    if (st->outcome == "success" || st->outcome == "failed") turned += std::fabs(st->measured);
+    // Only a successful turn counts (M: the wheel followed the hands); a failed
+    // grasp may rock the wheel back and forth, which is no progress.
+    if (st->outcome == "success") turned += std::fabs(st->measured);
+    if (st->outcome != "success") failed.emplace_back(choice->primitive, choice->proposal.poses);
     last = st->outcome + " (" + Fmt("%.0f°", st->measured * 180 / M_PI) + ")";
   }
   const bool ok = turned >= goal;
@@ -201,14 +211,19 @@ Status Kitchen(Context& c) {
 }
 
 // WALK-MAN (thesis §7.3.3): remove what blocks the valve — the closest
-// primitive with a reachable remove proposal, perceiving again after each
-// removal — until Bi-Turn has a reachable pose pair; then bi-turn to 90°.
+// primitive with a reachable remove proposal (one that fails is not tried
+// again), perceiving again after each removal — until Bi-Turn has a
+// reachable pose pair; then bi-turn to 90°.
 Status Walkman(Context& c) {
   std::vector<Eigen::Vector3d> given_up;
   std::string notes;
+  bool perceive = true;
   while (c.attempts() < c.options().max_attempts) {
-    c.SetBase(c.start());
-    if (auto s = c.Perceive(); !s) return s;
+    if (perceive) {  // again only after a removal changed the world
+      c.SetBase(c.start());
+      if (auto s = c.Perceive(); !s) return s;
+      perceive = false;
+    }
     auto valve = Candidates(c, "bi-turn");
     if (!valve) return valve.error();
     for (const auto& k : *valve) {
@@ -220,7 +235,7 @@ Status Walkman(Context& c) {
       while (turned < M_PI / 2 && c.attempts() < c.options().max_attempts) {
         auto st = c.Execute(**ch);
         if (!st) return st.error();
-        turned += std::fabs(st->measured);
+        if (st->outcome == "success") turned += std::fabs(st->measured);
         auto again = c.Choose("bi-turn", k.primitive, &why);
         if (!again) return again.error();
         if (!*again) break;
@@ -249,6 +264,7 @@ Status Walkman(Context& c) {
       auto st = c.Execute(**ch);
       if (!st) return st.error();
       if (st->outcome != "success") given_up.push_back(k.centre);
+      perceive = st->outcome == "success";
       acted = true;
       break;
     }

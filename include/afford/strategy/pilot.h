@@ -6,7 +6,7 @@
 //
 //   {"command": "perceive"}                       perceive again from the current base
 //   {"command": "select", "primitive": 3}         select a primitive of the latest scene by id,
-//   {"command": "select", "point": [x, y, z]}     or the one whose centre is nearest a point (a click)
+//   {"command": "select", "point": [x, y, z]}     or the one whose surface is nearest a point (a click)
 //   {"command": "oac", "name": "remove"}          choose an OAC for the selected primitive
 //   {"command": "proposal", "index": 0}           choose one of its proposals (default 0, the best)
 //   {"command": "shift", "delta": [dx, dy, dz], "hand": 0}
