@@ -1,6 +1,7 @@
 // afford/sim/program.h — control programs of the simulated hands built from a
-// small vocabulary of phases (SPEC §12; docs/OAC.md): what an OAC's execution
-// program (E of an OAC) is run by. Plain data in, plain data out.
+// small vocabulary of phases (SPEC §12; docs/OAC.md; docs/ACTIONS.md
+// "Programs (OAC execution)"): what an OAC's execution program (E of an OAC)
+// is run by. Plain data in, plain data out.
 //
 // Phases (each acts on the hands listed in Phase::hands; when empty, on
 // every hand of the request that has not retreated; several hands move
@@ -81,11 +82,13 @@ Result<Direction> DirectionFromString(std::string_view s);
 
 struct Phase {
   PhaseType type = PhaseType::kApproach;
-  std::vector<int> hands;          // hand indices (0, 1); empty = every hand of the request
+  std::vector<int> hands;          // hand indices (0, 1); empty = every hand of the request not retreated
   bool fingers = true;             // approach: fingers open (true) or flat palm (false)
-  double distance = 0;             // approach, contact, move, retreat (m, ≥ 0)
+  // approach, contact, move, retreat (m, ≥ 0; in approach, contact and
+  // retreat 0 means ActionLimits::approach_distance)
+  double distance = 0;
   double force = 0;                // contact: press force; move, rotate: limit (N, 0 = none)
-  double angle = 0;                // rotate (rad, signed)
+  double angle = 0;                // rotate (rad, signed, right-handed about ProgramRequest::axis)
   double duration = 0;             // hold (s)
   Direction direction = Direction::kGrasp;  // move
   Eigen::Vector3d vector = Eigen::Vector3d::Zero();  // move with Direction::kVector (W, unit)
@@ -104,7 +107,7 @@ struct ProgramRequest {
 struct PhaseLog {
   PhaseType type = PhaseType::kApproach;
   bool ok = false;
-  std::string note;                // one line, e.g. "pipe rose 20.0 cm"
+  std::string note;                // one line, e.g. "box moved 9.2 cm along up (hand 10.0 cm), wrist force 5 N"
   double sim_time = 0;             // s of simulated time in this phase
 };
 
@@ -126,8 +129,10 @@ struct ProgramResult {
   // (MuJoCo body_weldid: a handle without joints moves with its drawer's or
   // door's joint) — in m or rad (drawers, doors, valves).
   double displacement = 0, rotation = 0, max_rise = 0, joint = 0;
-  bool grasped = false;            // after the last close: both fingers on the target
-  bool contact = false;            // at the end of the last phase that is not a retreat: a hand (palm or finger) touches the target
+  bool grasped = false;            // after the last close: both fingers of its hands on the target
+  // At the end of the last phase that is not a retreat: a hand (palm or
+  // finger) touches the target.
+  bool contact = false;
   std::vector<PhaseLog> phases;
   double sim_time = 0;
   int steps = 0;
