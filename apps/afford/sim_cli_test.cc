@@ -53,7 +53,7 @@ TEST(SimCliTest, BadInputIsOneLine) {
   std::ofstream(nobase) << "<mujoco><worldbody><geom type='plane' size='1 1 1'/></worldbody></mujoco>";
   ExpectOneLineError(Afford("sim capture --world " + bad + " --out " + out), "MuJoCo: ");
   ExpectOneLineError(Afford("sim capture --world " + nobase + " --out " + out), "no site 'robot_base'");
-  // Inside the fixed box of clear-path (centre 1.6, −0.45, 0.2).
+  // Inside the fixed box of clear-path (x 1.4–1.8, y −0.5–−0.1, z 0–0.6 m).
   ExpectOneLineError(Afford("sim capture --world clear-path --camera 1.6,-0.45,0.2,1,0,0,0 --out " + out),
                      "is inside geom 'fixed_box_shell' of body 'fixed_box'");
   ExpectOneLineError(Afford("sim capture --world clear-path --noise maybe --out " + out), "--noise");

@@ -221,7 +221,7 @@ std::string TopViewSvg(sim::World& w, const Report& r) {
   std::snprintf(buf, sizeof buf,
                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\" "
                 "font-size=\"11\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"#ffffff\"/>\n",
-                pg.width(), pg.height() + 30);
+                std::max(pg.width(), 420.0), pg.height() + 44);
   std::string s = buf;
   for (const auto& f : after) s += Polygon(pg, f.hull, "fill=\"" + f.rgb + "\" fill-opacity=\"0.55\" stroke=\"none\"");
   for (const auto& f : before)
@@ -248,10 +248,12 @@ std::string TopViewSvg(sim::World& w, const Report& r) {
     }
   }
   std::snprintf(buf, sizeof buf,
-                "<text x=\"%.0f\" y=\"%.0f\">%s (%s, seed %llu): %s. Dashed: before; filled: after; blue: bases; "
-                "arrows: hand poses by step.</text>\n</svg>\n",
-                pg.margin, pg.height() + 18, r.scenario.c_str(), r.robot.c_str(),
-                static_cast<unsigned long long>(r.seed), r.success ? "success" : "not achieved");
+                "<text x=\"%.0f\" y=\"%.0f\">%s (%s, seed %llu): %s; top view, x up the page.</text>\n"
+                "<text x=\"%.0f\" y=\"%.0f\">dashed: before; filled: after; blue: robot bases; arrows: hand poses by "
+                "step</text>\n</svg>\n",
+                pg.margin, pg.height() + 16, r.scenario.c_str(), r.robot.c_str(),
+                static_cast<unsigned long long>(r.seed), r.success ? "success" : "not achieved", pg.margin,
+                pg.height() + 32);
   return s + buf;
 }
 
