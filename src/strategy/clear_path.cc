@@ -162,7 +162,8 @@ Status ClearPath(Context& c) {
     perceive = true;  // the world changed (or may have): look again
   }
   return c.Finish(removed > 0, std::to_string(removed) + " obstacle(s) removed, " + std::to_string(refuted) +
-                                   " affordance(s) refuted and left in place; nothing movable left in the corridor");
+                                   " affordance(s) refuted and left in place; no movable primitive left in the "
+                                   "corridor that was not tried");
 }
 
 }  // namespace afford::strategy::internal

@@ -101,10 +101,12 @@ Status Context::Perceive(const std::vector<Carried>& carry) {
     ++carried;
   }
   session_.reset();
+  const auto t0 = Clock::now();  // the session evaluates the hierarchy on the scene: detection
   oac::SessionOptions so;
   auto s = oac::Session::Open(memory_.get(), scene_.scene_id, world_.get(), world_path_, library_.get(), so);
   if (!s) return s.error();
   session_ = std::make_unique<oac::Session>(std::move(*s));
+  scene_.detection_ms += Ms(t0);
   session_->SetBase(base_);
   PerceptionStep p;
   p.scene = scene_.scene_id;

@@ -42,7 +42,8 @@ struct PerceivedScene {
   sim::RigidPose base;                          // base the views were taken from
   std::size_t views = 0, free_space_blocked = 0;
   double perception_ms = 0;  // capture, registration, segmentation, primitives
-  double detection_ms = 0;   // scene into the memory, visual G-Prismatic, free space
+  double detection_ms = 0;   // scene into the memory, visual G-Prismatic, free space (a run adds
+                             // the OAC session's evaluation of the whole hierarchy)
 };
 
 // Errors: invalid options, the world has no head views, perception fails,
