@@ -22,5 +22,6 @@ int OacPropose(int argc, char** argv);        // afford oac propose     (cmd_oac
 int OacRun(int argc, char** argv);            // afford oac run         (cmd_oac.cc)
 int OacPddl(int argc, char** argv);           // afford oac pddl        (cmd_oac.cc)
 int OacStats(int argc, char** argv);          // afford oac stats       (cmd_oac.cc)
+int Run(int argc, char** argv);               // afford run SCENARIO    (cmd_run.cc)
 
 }  // namespace afford::cmd

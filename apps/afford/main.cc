@@ -49,6 +49,8 @@ constexpr Command kCommands[] = {
     {"oac", "run", afford::cmd::OacRun, "execute an OAC in a simulated world; the outcome becomes evidence"},
     {"oac", "pddl", afford::cmd::OacPddl, "the OAC library and a scene as a PDDL domain and problem"},
     {"oac", "stats", afford::cmd::OacStats, "attempts and successes of each OAC, from the memory"},
+    {"run", nullptr, afford::cmd::Run,
+     "autonomous strategies in a simulated world: perceive, validate, act (valve, clear-path, ...)"},
 };
 
 void PrintHelp() {

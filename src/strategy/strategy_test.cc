@@ -1,0 +1,314 @@
+// The autonomous strategies, run as `afford run` runs them (strategy::Run,
+// fixed seeds): each scenario's expected outcome, the report's contract,
+// base placement, pilot scripts and bad input. The assertions read the
+// world's outcome (which bodies moved, which joints turned) from the report;
+// the strategy itself only ever saw the belief.
+#include "afford/strategy/strategy.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "afford/memory/memory.h"
+#include "afford/sim/reach.h"
+#include "afford/strategy/pilot.h"
+
+namespace afford::strategy {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string OutDir(const std::string& name) {
+  return (fs::temp_directory_path() / ("afford_strategy_test_" + std::to_string(::getpid())) / name).string();
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string d = OutDir(name);
+  fs::remove_all(d);
+  return d;
+}
+
+Report RunScenario(const std::string& scenario, std::uint64_t seed = 1, const std::string& pilot = "") {
+  RunOptions o;
+  o.scenario = scenario;
+  o.seed = seed;
+  o.pilot = pilot;
+  o.out = TempDir(scenario + (pilot.empty() ? "" : "_pilot"));
+  o.threads = 2;
+  o.print = [](const std::string& l) { std::printf("  | %s\n", l.c_str()); };
+  auto r = strategy::Run(o);
+  EXPECT_TRUE(r.ok()) << r.message();
+  if (!r.ok()) return {};
+  for (const char* f : {"report.json", "memory.db", "topview.svg"}) EXPECT_TRUE(fs::exists(o.out + "/" + f)) << f;
+  return *r;
+}
+
+bool Touches(const Step& s, const std::string& body) {
+  return std::find(s.bodies.begin(), s.bodies.end(), body) != s.bodies.end();
+}
+
+// The first step of `oac` whose hands touched `body`, or nullptr.
+const Step* Find(const Report& r, const std::string& oac, const std::string& body) {
+  for (const auto& s : r.steps)
+    if (s.oac == oac && Touches(s, body)) return &s;
+  return nullptr;
+}
+
+TEST(StrategyTest, DoorLockedLeafHoldsFreeLeafGivesWay) {
+  const Report r = RunScenario("door");
+  const Step* locked = Find(r, "validate-lean", "door_left");
+  const Step* free = Find(r, "validate-lean", "door_right");
+  ASSERT_NE(locked, nullptr) << r.summary;
+  ASSERT_NE(free, nullptr) << r.summary;
+  EXPECT_EQ(locked->outcome, "confirmed");
+  EXPECT_EQ(free->outcome, "refuted");
+  EXPECT_GT(locked->e_after, locked->e_before);
+  EXPECT_LT(free->e_after, free->e_before);
+  EXPECT_TRUE(r.success) << r.summary;
+}
+
+// Success is claimed only when the world agrees: the valve joint turned at
+// least the 90° the strategy counted from successful bi-turns.
+void ExpectValveConsistent(const Report& r, const std::string& joint) {
+  for (const auto& s : r.steps) EXPECT_EQ(s.oac, "bi-turn");
+  ASSERT_TRUE(r.joints.count(joint)) << joint;
+  if (r.success) EXPECT_GE(std::fabs(r.joints.at(joint)), M_PI / 2 - 0.1) << r.summary;
+}
+
+// The bundled valve: perception finds no round primitive on the spoked wheel
+// (docs/STRATEGIES.md), so the strategy says so and turns nothing.
+TEST(StrategyTest, ValveOnlyActsOnBiTurnFromTheBelief) {
+  const Report r = RunScenario("valve");
+  ExpectValveConsistent(r, "valve_turn");
+  if (r.steps.empty()) {
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.summary.find("Bi-Turn"), std::string::npos) << r.summary;
+    EXPECT_NEAR(r.joints.at("valve_turn"), 0, 1e-6);
+  }
+}
+
+// A solid hand wheel (a disc) is perceived as a round plane: Bi-Turn is
+// detected and the strategy runs bi-turn on its best reachable pairs, never
+// a failed pair twice.
+TEST(StrategyTest, ValveSolidWheelIsTurnedByProposedPairs) {
+  const std::string dir = TempDir("wheel_world");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/wheel.xml") << R"(<mujoco model="wheel"><compiler angle="degree" autolimits="true"/>
+  <option timestep="0.002"/><default><geom friction="0.6 0.005 0.0001"/></default><worldbody>
+  <geom name="floor" type="plane" size="0 0 0.1"/><site name="robot_base" pos="0 0 0"/>
+  <camera name="head_front" pos="0.05 0 1.55" xyaxes="0 -1 0 0.2588 0 0.9659"/>
+  <camera name="head_down" pos="0.05 0 1.55" xyaxes="0 -1 0 0.5 0 0.866"/>
+  <body name="wall" pos="1.1 0 1.25"><geom type="box" size="0.1 2 1.25"/></body>
+  <body name="valve_wheel" pos="0.9 0 1.1">
+    <joint name="valve_turn" type="hinge" axis="1 0 0" damping="0.5" frictionloss="2" armature="0.02"/>
+    <geom name="disc" type="cylinder" size="0.18 0.02" zaxis="1 0 0" density="2700"/></body>
+  </worldbody></mujoco>)";
+  RunOptions o;
+  o.scenario = "valve";
+  o.world = dir + "/wheel.xml";
+  o.out = TempDir("wheel");
+  o.threads = 2;
+  o.max_attempts = 12;
+  auto r = strategy::Run(o);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_FALSE(r->steps.empty()) << r->summary;
+  ExpectValveConsistent(*r, "valve_turn");
+  for (std::size_t i = 0; i < r->steps.size(); ++i) {
+    EXPECT_TRUE(Touches(r->steps[i], "valve_wheel")) << i;
+    ASSERT_EQ(r->steps[i].poses.size(), 2u);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (r->steps[j].outcome == "success") continue;
+      const bool same = (r->steps[j].poses[0].t - r->steps[i].poses[0].t).norm() < 1e-9 &&
+                        (r->steps[j].poses[1].t - r->steps[i].poses[1].t).norm() < 1e-9 &&
+                        r->steps[j].poses[0].R.isApprox(r->steps[i].poses[0].R, 1e-9) &&
+                        r->steps[j].poses[1].R.isApprox(r->steps[i].poses[1].R, 1e-9);
+      EXPECT_FALSE(same) << "step " << i << " repeats failed step " << j;
+    }
+  }
+}
+
+// What clear-path achieves on the bundled world (docs/STRATEGIES.md): the
+// fixed box's Push is refuted and the box stays; the chair's Push is
+// confirmed and the chair is pushed; the pipe is touched by a validation.
+// The pipe is not lifted away (perception gives no cylinder for the ø 5 cm
+// tube, only strips) — asserted as what happens, not hidden.
+TEST(StrategyTest, ClearPathRefutesTheFixedBoxAndPushesTheChair) {
+  const Report r = RunScenario("clear-path");
+  const Step* box = Find(r, "validate-push", "fixed_box");
+  ASSERT_NE(box, nullptr) << r.summary;
+  EXPECT_EQ(box->outcome, "refuted");
+  EXPECT_LT(box->e_after, 0.5);
+  EXPECT_EQ(r.bodies.count("fixed_box"), 0u);  // part of the static world: nothing to move
+  const Step* chair = nullptr;
+  for (const auto& s : r.steps)
+    if (!chair && s.oac == "validate-push" && Touches(s, "chair") && s.outcome == "confirmed") chair = &s;
+  ASSERT_NE(chair, nullptr) << r.summary;
+  EXPECT_GT(chair->e_after, chair->e_before);
+  ASSERT_NE(Find(r, "push-away", "chair"), nullptr) << r.summary;
+  EXPECT_GT(r.bodies.at("chair").moved, 0.05);
+  bool pipe = false;
+  for (const auto& s : r.steps) pipe |= Touches(s, "pipe");
+  EXPECT_TRUE(pipe) << r.summary;
+  // An execution follows a confirmed validation of the same primitive; every
+  // step says why it was chosen; each perception is taken from the start base.
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    EXPECT_FALSE(r.steps[i].reason.empty());
+    if (r.steps[i].oac == "remove" || r.steps[i].oac == "push-away") {
+      ASSERT_GT(i, 0u);
+      EXPECT_EQ(r.steps[i - 1].outcome, "confirmed");
+      EXPECT_EQ(r.steps[i - 1].primitive, r.steps[i].primitive);
+    }
+  }
+  ASSERT_GE(r.perceptions.size(), 2u);
+  for (const auto& p : r.perceptions) EXPECT_TRUE(p.base.t.isZero(1e-12));
+  // The memory holds one action per step, and an observation per conclusive one.
+  auto mem = memory::Memory::Open(OutDir("clear-path") + "/memory.db");
+  ASSERT_TRUE(mem.ok()) << mem.message();
+  std::size_t actions = 0, conclusive = 0;
+  for (const auto& p : r.perceptions) actions += mem->Actions(p.scene)->size();
+  for (const auto& s : r.steps) conclusive += s.observation > 0;
+  EXPECT_EQ(actions, r.steps.size());
+  EXPECT_GT(conclusive, 0u);
+}
+
+// The kitchen: pull-open only on what the belief offers; a success is a
+// joint that moved. (Perception finds no handle bars on the registered
+// kitchen views today, docs/STRATEGIES.md.)
+TEST(StrategyTest, KitchenPullsOpenOnlyWhatTheBeliefOffers) {
+  const Report r = RunScenario("kitchen");
+  double moved = 0;
+  for (const auto& [name, v] : r.joints) moved = std::max(moved, std::fabs(v));
+  for (const auto& s : r.steps) EXPECT_EQ(s.oac, "pull-open");
+  if (r.success) EXPECT_GT(moved, 0.05);
+  if (r.steps.empty()) EXPECT_NEAR(moved, 0, 1e-6);
+}
+
+// WALK-MAN: remove on the closest removable primitives, the valve only from a
+// Bi-Turn pair.
+TEST(StrategyTest, WalkmanRemovesBeforeTurning) {
+  const Report r = RunScenario("walkman");
+  for (const auto& s : r.steps) EXPECT_TRUE(s.oac == "remove" || s.oac == "bi-turn") << s.oac;
+  if (r.success) EXPECT_GE(std::fabs(r.joints.at("T5_turn")), M_PI / 2 - 0.1);
+  EXPECT_FALSE(r.perceptions.empty());
+}
+
+// A pilot script: click the board, validate Lean at the best proposal, then
+// at proposal 1 shifted 2 cm down. The commands run in order; a command that
+// cannot be carried out ends the run with its reason.
+TEST(StrategyTest, PilotScriptDrivesTheRobot) {
+  const std::string dir = TempDir("pilot_script");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/p.json") << R"({"schema": "afford.pilot-script/1", "commands": [
+      {"command": "select", "point": [1.83, -0.1, 0.8]}, {"command": "oac", "name": "validate-lean"},
+      {"command": "execute"},
+      {"command": "proposal", "index": 1}, {"command": "shift", "delta": [0, 0, -0.02]},
+      {"command": "execute"}]})";
+  const Report r = RunScenario("walkman", 1, dir + "/p.json");
+  ASSERT_FALSE(r.perceptions.empty());
+  ASSERT_FALSE(r.steps.empty()) << r.summary;
+  EXPECT_EQ(r.steps[0].oac, "validate-lean");
+  EXPECT_NE(r.steps[0].reason.find("pilot"), std::string::npos);
+  if (r.steps.size() == 2) {
+    EXPECT_NE(r.steps[1].reason.find("shifted"), std::string::npos);
+    EXPECT_EQ(r.steps[1].primitive, r.steps[0].primitive);
+  } else {
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.summary.find("pilot command 5"), std::string::npos) << r.summary;
+  }
+}
+
+TEST(StrategyTest, ReportFollowsTheRunSchema) {
+  const std::string dir = TempDir("schema");
+  Report r;
+  r.scenario = "door";
+  r.robot = "armar3";
+  Step s;
+  s.oac = "validate-lean";
+  s.primitive = 3;
+  s.outcome = "refuted";
+  s.bodies = {"door_right"};
+  r.steps.push_back(s);
+  r.bodies["door_right"] = {0.0, 0.3};
+  r.joints["door_right_hinge"] = -0.3;
+  const auto j = nlohmann::json::parse(ReportJson(r));
+  EXPECT_EQ(j["schema"], "afford.run/1");
+  for (const char* k : {"scenario", "world", "robot", "seed", "success", "steps", "bodies", "joints"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"oac", "primitive", "affordance", "e_before", "e_after", "outcome", "bodies", "ms", "base",
+                        "reason"})
+    EXPECT_TRUE(j["steps"][0].contains(k)) << k;
+  EXPECT_DOUBLE_EQ(j["bodies"]["door_right"]["rotated"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(j["joints"]["door_right_hinge"].get<double>(), -0.3);
+}
+
+TEST(StrategyTest, PlacedBaseReachesTheTarget) {
+  auto robot = hierarchy::LoadEmbodiment("armar3");
+  ASSERT_TRUE(robot.ok());
+  const sim::RigidPose start;
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(2.0, 1.0, 1.0), Eigen::Vector3d(-1.5, 0.2, 0.9),
+                                  Eigen::Vector3d(1.1, 0.0, 0.5)}) {
+    const sim::RigidPose b = PlaceBase(c, robot->reach, start);
+    EXPECT_NEAR(b.t.z(), start.t.z(), 1e-12);
+    const Eigen::Vector3d local = b.inverse() * c;
+    EXPECT_GT(local.x(), 0) << "faces the target";
+    EXPECT_NEAR(local.y(), 0, 1e-9);
+    // A hand approaching the target along the base's x is reachable from there.
+    sim::RigidPose X;
+    X.t = c;
+    X.R << 0, 0, 1, 0, 1, 0, -1, 0, 0;  // z = base x
+    X.R = b.R * X.R;
+    sim::Reach reach(robot->reach, b);
+    EXPECT_TRUE(reach.Check(X).reachable) << reach.Check(X).reason;
+    EXPECT_FALSE(sim::Reach(robot->reach, start).Check(X).reachable);
+  }
+}
+
+TEST(StrategyTest, PilotScriptsParseAndRejectBadCommands) {
+  auto ok = ParsePilotScript(R"({"schema": "afford.pilot-script/1", "commands": [
+      {"command": "select", "point": [1.2, 0.7, 0.9]}, {"command": "oac", "name": "remove"},
+      {"command": "shift", "delta": [0, 0.05, 0]}, {"command": "execute", "parameters": {"lift_height": 0.2}}]})",
+                             "p.json");
+  ASSERT_TRUE(ok.ok()) << ok.message();
+  ASSERT_EQ(ok->size(), 4u);
+  EXPECT_EQ((*ok)[2].type, PilotCommand::Type::kShift);
+  EXPECT_DOUBLE_EQ((*ok)[3].parameters.at("lift_height"), 0.2);
+  for (const auto& [text, expect] : std::vector<std::pair<std::string, std::string>>{
+           {R"([{"command": "grab"}])", "commands[0].command: 'grab' is not a pilot command"},
+           {R"([{"command": "select"}])", "select needs \"primitive\" or \"point\""},
+           {R"([{"command": "shift", "delta": [0, 2, 0]}])", "at most 0.5 m"},
+           {R"({"schema": "x", "commands": []})", "schema"},
+           {"nope", "not valid JSON"}}) {
+    auto bad = ParsePilotScript(text, "p.json");
+    ASSERT_FALSE(bad.ok()) << text;
+    EXPECT_NE(bad.message().find(expect), std::string::npos) << bad.message();
+    EXPECT_EQ(bad.message().find('\n'), std::string::npos);
+  }
+}
+
+TEST(StrategyTest, BadInputWritesNothing) {
+  for (const auto& [scenario, world, robot, pilot, expect] :
+       std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>>{
+           {"fly", "", "", "", "unknown scenario 'fly'"},
+           {"door", "nowhere", "", "", "nowhere"},
+           {"door", "", "robbie", "", "robbie"},
+           {"door", "", "", "pilot.json", "--pilot"},
+           {"walkman", "", "", "/nonexistent/pilot.json", "pilot.json"}}) {
+    RunOptions o;
+    o.scenario = scenario;
+    o.world = world;
+    o.robot = robot;
+    o.pilot = pilot;
+    o.out = TempDir("bad");
+    auto r = strategy::Run(o);
+    ASSERT_FALSE(r.ok()) << scenario;
+    EXPECT_NE(r.message().find(expect), std::string::npos) << r.message();
+    EXPECT_FALSE(fs::exists(o.out)) << "wrote " << o.out;
+  }
+}
+
+}  // namespace
+}  // namespace afford::strategy
