@@ -3,10 +3,11 @@
      on a disaster site; ARMAR-III's hands reach no lower than 0.40 m above its base, so a
      pipe on the floor could not be lifted, docs/DECISIONS.md), a free chair (5 kg) and a
      box fixed to the floor (a body without joints cannot move). The corridor the robot
-     clears is 1 m wide and 2 m long (docs/STRATEGIES.md); the stands stand outside it. -->
+     clears is 0.7 m wide (the platform's width) and 2 m long (docs/STRATEGIES.md); the stands
+     stand just outside it. -->
 <mujoco model="clear-path">
   <compiler angle="degree" autolimits="true"/>
-  <option timestep="0.002"/>
+  <option timestep="0.002" cone="elliptic" impratio="10"/>  <!-- elliptic cones: held loads do not creep (ACTIONS.md) -->
   <default>
     <geom friction="0.6 0.005 0.0001"/>
   </default>
@@ -20,14 +21,16 @@
     <camera name="head_down" pos="0.05 0 1.55" xyaxes="0 -1 0 0.9063 0 0.4226"/>
     <!-- two fixed stands (steel posts 6 x 6 cm, 0.45 m tall) under the pipe's ends -->
     <body name="pipe_stands" pos="1.1 0 0">
-      <geom name="pipe_stand0" type="box" size="0.03 0.03 0.225" pos="0 -0.58 0.225" rgba="0.35 0.35 0.38 1"/>
-      <geom name="pipe_stand1" type="box" size="0.03 0.03 0.225" pos="0 0.58 0.225" rgba="0.35 0.35 0.38 1"/>
+      <geom name="pipe_stand0" type="box" size="0.03 0.03 0.225" pos="0 -0.40 0.225" rgba="0.35 0.35 0.38 1"/>
+      <geom name="pipe_stand1" type="box" size="0.03 0.03 0.225" pos="0 0.40 0.225" rgba="0.35 0.35 0.38 1"/>
     </body>
-    <!-- loose pipe: aluminium scaffold tube ø 50 mm, 2 mm wall, 1.3 m long (about 1.1 kg),
-         across the corridor on the stands -->
+    <!-- loose pipe: aluminium scaffold tube ø 50 mm, 2 mm wall, 0.95 m long (about 0.8 kg; shorter
+         than the hierarchy's movable_max_extent 1 m, so perceived whole it is movable),
+         across the corridor on the stands; a capsule, because fingers cannot hold
+         MuJoCo 2.2 cylinders (ACTIONS.md) -->
     <body name="pipe" pos="1.1 0 0.475" zaxis="0 1 0">
       <freejoint/>
-      <geom name="pipe_tube" type="cylinder" size="0.025 0.65" mass="1.1" rgba="0.7 0.3 0.1 1"/>
+      <geom name="pipe_tube" type="capsule" size="0.025 0.45" mass="0.8" rgba="0.7 0.3 0.1 1"/>
     </body>
     <!-- free chair: beech seat, legs and backrest, 5.0 kg in all -->
     <body name="chair" pos="1.7 0.3 0">

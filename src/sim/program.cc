@@ -194,6 +194,10 @@ class Interpreter {
   Motion m_;
   int n_;
   int target_ = -1;
+  RigidPose X0_;                                // the target's pose when it became the target
+  std::vector<std::pair<int, double>> joints_;  // its welded hinge/slide joints: (qpos address, start)
+  // Makes `body` the tracked target (its origin, joints and rise from now).
+  void Track(int body);
   std::vector<bool> grasping_, retreated_;
   std::vector<HandContact> cs_;
   std::string note_;
@@ -235,6 +239,9 @@ bool Interpreter::Approach(const Phase& p, const std::vector<int>& hands) {
       return Fail(hand + " is blocked: it meets " + m_.Blocked(c, X));
     }
     if (a == Motion::Approach::kNothing) return Fail(hand + " finds nothing within 1 cm beyond its pose");
+    // No body along z at the first pose (a perceived pose a little off the
+    // surface): the body the first hand touched is the target.
+    if (target_ < 0 && i == 0 && c.body > 0) Track(c.body);
     touched += (touched.empty() ? "" : "; ") + hand + " touches " + m_.BodyName(c.body) + " " +
                Cm((h_->Pose(i).t - X.t).dot(X.R.col(2))) + " from the pose";
   }
@@ -445,19 +452,19 @@ bool Interpreter::RunPhase(const Phase& p, const std::vector<int>& hands) {
   return false;
 }
 
-void Interpreter::Run() {
-  target_ = m_.TargetAt(q_.poses[0]);
+void Interpreter::Track(int body) {
+  target_ = body;
   r_->target_body = target_;
-  r_->target = target_ < 0 ? "" : Target();
-  // The target: its origin, and the hinge/slide joints of the body it is
-  // welded to (a handle moves with its drawer's joint).
-  RigidPose X0;
-  std::vector<std::pair<int, double>> joints;
-  if (target_ >= 0) {
-    X0 = w_->BodyPose(target_);
-    joints = WeldJoints(*w_, target_);
-    m_.on_step = [&] { r_->max_rise = std::max(r_->max_rise, w_->BodyPose(target_).t.z() - X0.t.z()); };
-  }
+  r_->target = Target();
+  // Its origin, and the hinge/slide joints of the body it is welded to (a
+  // handle moves with its drawer's joint).
+  X0_ = w_->BodyPose(target_);
+  joints_ = WeldJoints(*w_, target_);
+  m_.on_step = [this] { r_->max_rise = std::max(r_->max_rise, w_->BodyPose(target_).t.z() - X0_.t.z()); };
+}
+
+void Interpreter::Run() {
+  if (const int t = m_.TargetAt(q_.poses[0]); t >= 0) Track(t);
   for (std::size_t k = 0; k < q_.phases.size(); ++k) {
     const Phase& p = q_.phases[k];
     const double t0 = m_.elapsed();
@@ -475,9 +482,9 @@ void Interpreter::Run() {
   m_.on_step = nullptr;
   if (target_ >= 0) {
     const RigidPose X = w_->BodyPose(target_);
-    r_->displacement = (X.t - X0.t).norm();
-    r_->rotation = internal::Angle(X0.R.transpose() * X.R);
-    for (const auto& [adr, q0] : joints) r_->joint += std::fabs(w_->data()->qpos[adr] - q0);
+    r_->displacement = (X.t - X0_.t).norm();
+    r_->rotation = internal::Angle(X0_.R.transpose() * X.R);
+    for (const auto& [adr, q0] : joints_) r_->joint += std::fabs(w_->data()->qpos[adr] - q0);
   }
   m_.Report(r_);
 }

@@ -17,10 +17,9 @@ namespace afford::strategy::internal {
 namespace {
 
 // The corridor in front of the start base (its frame): 0 < x ≤ length,
-// |y| ≤ half_width — ARMAR-III's platform (about 0.7 m wide) with room on
-// either side.
+// |y| ≤ half_width — the width of ARMAR-III's platform (about 0.7 m).
 struct Corridor {
-  double length = 2.0, half_width = 0.5;
+  double length = 2.0, half_width = 0.35;
   bool Contains(const sim::RigidPose& base, const Eigen::Vector3d& p) const {
     const Eigen::Vector3d q = base.inverse() * p;
     return q.x() > 0 && q.x() <= length && std::fabs(q.y()) <= half_width;

@@ -20,7 +20,8 @@
 //             (0: approach_distance); fails when the force is not reached.
 //   close     back the palm 2 mm off its press and close the fingers
 //             (close_time); fails unless both fingers of every hand touch the
-//             target body (the body met along z at the first pose) on opposed
+//             target body (the body met along z at the first pose; when
+//             none is, the body hand 0's approach touched) on opposed
 //             sides. From then on the hand holds the target.
 //   open      open the fingers (close_time; the hand stays where it is).
 //   move      move the hands' targets `distance` (m) along `direction`
@@ -117,7 +118,7 @@ struct ProgramResult {
   std::string reason;              // one line ("" when completed)
   bool unstable = false;           // the simulation went unstable / timed out (inconclusive)
   bool blocked = false;            // an approach was blocked before its pose (nothing tried there)
-  std::string target;              // body met along z at the first pose ("" none, "world")
+  std::string target;              // body met along z at the first pose, else the body hand 0's approach touched ("" none)
   int target_body = -1;
   std::vector<std::string> touched;  // world bodies the hands touched
   std::vector<std::string> moved;    // bodies that moved > 1 mm or 0.01 rad
