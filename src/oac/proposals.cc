@@ -105,7 +105,7 @@ std::vector<char> FreeSpaceBlocked(std::span<const fusion::Observation> log, int
 
 struct Filters {
   std::vector<FilterCount> counts{
-      {"type", 0, ""}, {"precondition", 0, ""}, {"free-space", 0, ""}, {"approach", 0, ""}, {"reach", 0, ""}};
+      {"type", 0, ""}, {"precondition", 0, ""}, {"free-space", 0, ""}, {"reach", 0, ""}, {"approach", 0, ""}};
   void Remove(std::size_t k, const std::string& why) {
     if (counts[k].removed++ == 0) counts[k].example = why;
   }
@@ -156,11 +156,6 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
         fl.Remove(2, "the hand has no free space there (free-space observation)");
         continue;
       }
-      if (ApproachObstacles(f, pi, s.Pose(c.i), po) >= po.min_points ||
-          (c.pair && ApproachObstacles(f, pi, s.Pose(c.j), po) >= po.min_points)) {
-        fl.Remove(3, "observed points in the hand's approach path (it would collide on the way in)");
-        continue;
-      }
       Proposal pr;
       pr.poses.push_back(c.i);
       if (c.pair) pr.poses.push_back(c.j);
@@ -168,11 +163,17 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
       if (reach) {
         pr.reach = c.pair ? reach->Check(pr.X[0], pr.X[1]) : reach->Check(pr.X[0]);
         if (!pr.reach.reachable) {
-          fl.Remove(4, pr.reach.reason);
+          fl.Remove(3, pr.reach.reason);
           continue;
         }
       }
       if (static_cast<int>(g.proposals.size()) >= top_k) continue;  // counted, not kept
+      // Last and only until top_k are found: a point query per candidate.
+      if (ApproachObstacles(f, pi, s.Pose(c.i), po) >= po.min_points ||
+          (c.pair && ApproachObstacles(f, pi, s.Pose(c.j), po) >= po.min_points)) {
+        fl.Remove(4, "observed points in the hand's approach path (it would collide on the way in)");
+        continue;
+      }
       pr.rank = g.proposals.size();
       pr.b = c.b;
       pr.d = c.d;

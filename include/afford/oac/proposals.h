@@ -9,12 +9,15 @@
 //   type          the primitive cannot take the OAC (e.g. turn on a sphere)
 //   precondition  a Condition fails at the pose (the first failing one named)
 //   free-space    a free-space observation in the log refutes the pose
+//   reach         unreachable from the robot base (sim::Reach), when given
 //   approach      with observed points (ProposalOptions::points): the
 //                 palm's straight approach — the box β_B × β_L swept from
 //                 approach_distance + palm depth before the pose to 1 cm
 //                 before it — holds min_points points that are not the
-//                 target (the hand would collide on the way in)
-//   reach         unreachable from the robot base (sim::Reach), when given
+//                 target (the hand would collide on the way in). Checked
+//                 last and only until top_k proposals are found (a point
+//                 query per candidate), so its count covers the candidates
+//                 examined, not all.
 // The top_k survivors are the proposals, each with b, d, u = 1 − b − d and
 // E = b + u/2 of the affordance at its pose (pair).
 #pragma once
@@ -52,7 +55,7 @@ struct Proposal {
 };
 
 struct FilterCount {
-  std::string filter;                // "type", "precondition", "free-space", "approach", "reach"
+  std::string filter;                // "type", "precondition", "free-space", "reach", "approach"
   std::size_t removed = 0;
   std::string example;               // the reason of the first removed candidate
 };
