@@ -25,26 +25,6 @@ json PoseJson(const RigidPose& X) {
   return {{"position", {X.t.x(), X.t.y(), X.t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
-// The sample of s nearest to X by the observation kernel's distance
-// (position / σ_pos, rotation angle / σ_rot).
-std::size_t NearestSample(const sampling::Sampling& s, const RigidPose& X) {
-  const belief::KernelOptions k;
-  const Eigen::Quaterniond q(X.R);
-  std::size_t best = 0;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j < s.size(); ++j) {
-    const Eigen::Isometry3d P = s.Pose(j);
-    const double dt = (P.translation() - X.t).squaredNorm() / (k.sigma_pos * k.sigma_pos);
-    const double dq = 1.0 - std::fabs(Eigen::Quaterniond(P.rotation()).dot(q));
-    const double d = dt + 4.0 * dq / (k.sigma_rot * k.sigma_rot);
-    if (d < best_d) {
-      best_d = d;
-      best = j;
-    }
-  }
-  return best;
-}
-
 // b, d of node at the pose (pair: at the pair, from the retained best pairs;
 // *bound = true when the pair is not among them and the weakest retained
 // pair's value is given as an upper bound).
@@ -377,6 +357,24 @@ Result<std::vector<OacStats>> Statistics(const memory::Memory& memory, std::int6
   std::vector<OacStats> out;
   for (auto& [k, v] : acc) out.push_back(v);
   return out;
+}
+
+std::size_t NearestSample(const sampling::Sampling& s, const RigidPose& X) {
+  const belief::KernelOptions k;
+  const Eigen::Quaterniond q(X.R);
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    const Eigen::Isometry3d P = s.Pose(j);
+    const double dt = (P.translation() - X.t).squaredNorm() / (k.sigma_pos * k.sigma_pos);
+    const double dq = 1.0 - std::fabs(Eigen::Quaterniond(P.rotation()).dot(q));
+    const double d = dt + 4.0 * dq / (k.sigma_rot * k.sigma_rot);
+    if (d < best_d) {
+      best_d = d;
+      best = j;
+    }
+  }
+  return best;
 }
 
 Result<std::vector<RigidPose>> ReadPoseFile(const std::string& path) {

@@ -11,9 +11,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "afford/memory/memory.h"
+#include "afford/oac/execute.h"
 #include "afford/sim/reach.h"
 #include "afford/strategy/pilot.h"
 
@@ -133,9 +136,10 @@ TEST(StrategyTest, ValveSolidWheelIsTurnedByProposedPairs) {
 
 // What clear-path achieves on the bundled world (docs/STRATEGIES.md): the
 // fixed box's Push is refuted and the box stays; the chair's Push is
-// confirmed and the chair is pushed; the pipe is touched by a validation.
-// The pipe is not lifted away (perception gives no cylinder for the ø 5 cm
-// tube, only strips) — asserted as what happens, not hidden.
+// confirmed and the chair is pushed; the pipe is acted on. The pipe is pushed
+// off its stands rather than lifted away (perceived merged with the stands,
+// its Lift is refuted) — asserted as what happens, not hidden; the memory
+// rebuilds to the belief the run reported.
 TEST(StrategyTest, ClearPathRefutesTheFixedBoxAndPushesTheChair) {
   const Report r = RunScenario("clear-path");
   const Step* box = Find(r, "validate-push", "fixed_box");
@@ -173,6 +177,28 @@ TEST(StrategyTest, ClearPathRefutesTheFixedBoxAndPushesTheChair) {
   for (const auto& s : r.steps) conclusive += s.observation > 0;
   EXPECT_EQ(actions, r.steps.size());
   EXPECT_GT(conclusive, 0u);
+  // `afford memory rebuild` reproduces the belief the run acted on: each
+  // scene's log rebuilt from the database alone gives, at the pose of the
+  // last step on each (affordance, primitive) of the scene, exactly the E the
+  // run reported after that step.
+  std::map<std::tuple<std::int64_t, std::string, int>, const Step*> last;
+  for (const auto& s : r.steps)
+    if (s.observation > 0) last[{s.scene, s.affordance, s.primitive}] = &s;
+  ASSERT_FALSE(last.empty());
+  for (const auto& [key, s] : last) {
+    fusion::FusedScene::Options fo;
+    fo.evaluation.best = sim::ValidationOptions{}.best;
+    auto loaded = memory::LoadScene(*mem, s->scene, fo);
+    ASSERT_TRUE(loaded.ok()) << loaded.message();
+    const fusion::FusedScene& f = loaded->fused;
+    const int i = f.PrimitiveIndex(s->primitive);
+    ASSERT_GE(i, 0);
+    const belief::Field* fld = f.Field(f.hierarchy().Find(s->affordance), static_cast<std::size_t>(i));
+    ASSERT_NE(fld, nullptr);
+    const std::size_t j = oac::NearestSample(f.sampling(static_cast<std::size_t>(i)), s->poses[0]);
+    EXPECT_EQ(static_cast<float>(s->e_after), fld->b[j] + 0.5f * (1.0f - fld->b[j] - fld->d[j]))
+        << s->oac << " on primitive " << s->primitive << " of scene " << s->scene;
+  }
 }
 
 // The kitchen: pull-open only on what the belief offers; a success is a

@@ -121,6 +121,11 @@ class Session {
   std::unique_ptr<Impl> impl_;
 };
 
+// The sample of s nearest X by the observation kernel's distance (position
+// / σ_pos, rotation through the quaternion dot; SPEC §4): where an explicit
+// pose's belief is read.
+std::size_t NearestSample(const sampling::Sampling& s, const sim::RigidPose& X);
+
 // Poses from a file: {"poses": [{"position": [x,y,z], "rotation": [w,x,y,z]}, ...]}
 // (one or two). Errors name the file and the field.
 Result<std::vector<sim::RigidPose>> ReadPoseFile(const std::string& path);
