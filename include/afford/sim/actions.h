@@ -30,8 +30,11 @@
 //   turn     grasp the rim, rotate the hand turn_angle about the primitive's
 //            axis (ActionRequest::axis through ::center). Confirmed when the
 //            body turns ≥ turn_angle/2 below turn_force.
-//   support  flat palm; press along z up to support_share·weight·g.
-//            Confirmed when the surface yields < support_yield and the mean
+//   support  flat palm; press along z up to support_share·weight·g, then
+//            hold settle_time: the surface must still bear at least half the
+//            force (a free door leaf's resistance is only the spike of
+//            setting it in motion; the press then goes on). Confirmed when
+//            the surface yields < support_yield and the mean
 //            contact normal is within normal_tolerance of up.
 //   lean     the same with lean_force and a horizontal normal (within
 //            normal_tolerance of perpendicular to up).
