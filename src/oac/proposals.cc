@@ -194,6 +194,12 @@ nlohmann::json PoseJson(const RigidPose& X) {
 
 }  // namespace
 
+bool ApproachBlocked(const fusion::FusedScene& f, std::size_t pi, const Proposal& p, const ProposalOptions& o) {
+  for (std::size_t k : p.poses)
+    if (ApproachObstacles(f, pi, f.sampling(pi).Pose(k), o) >= o.min_points) return true;
+  return false;
+}
+
 Status ProposalOptions::Validate() const {
   if (top_k < 1) return Fail("top_k: expected a count >= 1, got ", top_k);
   if (primitive_id < 0) return Fail("primitive: expected an id >= 0, got ", primitive_id);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "afford/fusion/free_space.h"
 #include "afford/hierarchy/embodiment.h"
 #include "afford/hierarchy/hierarchy.h"
 #include "afford/memory/memory.h"
@@ -112,6 +113,7 @@ class Context {
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<oac::Session> session_;
   PerceivedScene scene_;
+  std::unique_ptr<fusion::PointSet> points_;  // scene_.cloud indexed: approaches through points are not chosen
   sim::RigidPose start_, base_;
   Report report_;
   Clock::time_point t0_ = Clock::now();

@@ -90,6 +90,7 @@ Status Context::Perceive(const std::vector<Carried>& carry) {
   auto ps = PerceiveIntoMemory(*world_, robot_.name, memory_.get(), po);
   if (!ps) return ps.error();
   scene_ = std::move(*ps);
+  points_ = std::make_unique<fusion::PointSet>(scene_.cloud.points);
   std::size_t carried = 0;
   for (const Carried& k : carry) {
     const geometry::Primitive* p = Match(k.type, k.centre);
@@ -178,20 +179,27 @@ Result<std::optional<Choice>> Context::Choose(const std::string& oac, int primit
   const std::optional<Choice> none;
   const geometry::Primitive* prim = Primitive(primitive);
   const Eigen::Vector3d goal = towards ? *towards : prim ? prim->box.center : base_.t;
+  // Among the proposals tied with the best E, the one nearest the goal whose
+  // palm approach is free of observed points (oac::ApproachBlocked).
   auto first = [&](const std::vector<oac::ProposalGroup>& gs) -> const oac::Proposal* {
     if (gs.empty()) return nullptr;
-    const oac::Proposal* best = nullptr;
-    double dbest = 0, top = -1;
+    std::vector<std::pair<double, const oac::Proposal*>> ties;
+    double top = -1;
     for (const auto& p : gs.front().proposals) {
       if ((keep && !keep(p)) || p.X.empty()) continue;
       if (top < 0) top = p.e;
       if (p.e < top - kTie) break;  // best first: the rest are worse
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (const auto& X : p.X) c += X.t / static_cast<double>(p.X.size());
-      const double d = (c - goal).norm();
-      if (!best || d < dbest) best = &p, dbest = d;
+      ties.emplace_back((c - goal).norm(), &p);
     }
-    return best;
+    std::stable_sort(ties.begin(), ties.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const int pi = session_->fused().PrimitiveIndex(gs.front().primitive_id);
+    oac::ProposalOptions po;
+    po.points = points_.get();
+    for (const auto& [d, p] : ties)
+      if (pi < 0 || !oac::ApproachBlocked(session_->fused(), static_cast<std::size_t>(pi), *p, po)) return p;
+    return nullptr;
   };
   auto groups = Propose({oac}, primitive, true, top_k);
   if (!groups) return groups.error();

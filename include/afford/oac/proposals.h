@@ -74,6 +74,11 @@ Result<std::vector<ProposalGroup>> Propose(const fusion::FusedScene& f, std::spa
                                            const Library& library, const sim::Reach* reach,
                                            const ProposalOptions& options = {});
 
+// Whether the palm's approach to proposal p on primitive index pi passes
+// through observed points (the approach filter above, for one proposal;
+// false without ProposalOptions::points).
+bool ApproachBlocked(const fusion::FusedScene& f, std::size_t pi, const Proposal& p, const ProposalOptions& options);
+
 // "afford.proposals/1" (docs/FORMATS.md).
 std::string ProposalsJson(std::int64_t scene_id, const std::vector<ProposalGroup>& groups);
 // A table for the terminal, one line per proposal and one per filter.
