@@ -56,7 +56,7 @@ class Context {
   // Perceives from the current base into a new memory scene, adds the
   // carried observations (re-targeted, without their action link) and opens
   // an OAC session on it. Prints one line.
-  Status Perceive(const std::vector<Carried>& carry = {});
+  Status Perceive(const std::vector<Carried>& carry = {}, const std::string& view = "");
   // The primitive of the latest scene matching (type, centre), or nullptr.
   const geometry::Primitive* Match(geometry::PrimitiveType type, const Eigen::Vector3d& centre) const;
   // Moves the base (the session's reachability and head views follow).

@@ -58,10 +58,22 @@ Result<PerceivedScene> PerceiveIntoMemory(const sim::World& world, const std::st
   q.camera_options.seed = o.seed;
   q.camera_options.noise = o.noise;
   q.camera_options.threads = o.threads;
-  auto cloud = sim::CaptureRegistered(world, q, &ps.views);
-  if (!cloud) return cloud.error();
-  ps.cloud = std::move(*cloud);
-  auto per = perception::Perceive(ps.cloud, perception::RegisteredSceneOptions(o.threads));
+  perception::PipelineOptions po = perception::RegisteredSceneOptions(o.threads);
+  if (o.view.empty()) {
+    auto cloud = sim::CaptureRegistered(world, q, &ps.views);
+    if (!cloud) return cloud.error();
+    ps.cloud = std::move(*cloud);
+  } else {
+    q.view = o.view;
+    auto views = sim::CaptureViews(world, q);
+    if (!views) return views.error();
+    ps.views = views->size();
+    ps.cloud = std::move(views->front().cloud);
+    po = perception::DefaultOptions();
+    po.up = Eigen::Vector3d::UnitZ();
+    po.threads = o.threads;
+  }
+  auto per = perception::Perceive(ps.cloud, po);
   if (!per) return Fail(world.name(), ": perception: ", per.message());
   ps.primitives = std::move(per->primitives);
   ps.perception_ms = Ms(t0);

@@ -179,33 +179,40 @@ Bar BarOf(const geometry::Primitive& p) {
 // Kitchen: pull-open one drawer (horizontal handle bar) and one cupboard
 // door (vertical bar), each the best pull-open candidate of its kind.
 Status Kitchen(Context& c) {
-  if (auto s = c.Perceive(); !s) return s;
-  auto cand = Candidates(c, "pull-open");
-  if (!cand) return cand.error();
   struct Goal {
     Bar bar;
     const char* what;
     bool done = false;
+    int tried = 0;
   };
   Goal goals[] = {{Bar::kHorizontal, "drawer (horizontal handle)"}, {Bar::kVertical, "door (vertical handle)"}};
-  std::string notes;
-  for (Goal& g : goals) {
-    int tried = 0;
-    for (const auto& k : *cand) {
-      const geometry::Primitive& p = *c.Primitive(k.primitive);
-      if (BarOf(p) != g.bar || g.done || c.attempts() >= c.options().max_attempts) continue;
-      std::string why;
-      auto ch = c.Choose("pull-open", k.primitive, &why);
-      if (!ch) return ch.error();
-      if (!*ch) continue;
-      (*ch)->why = std::string("best pull-open candidate for a ") + g.what + "; " + (*ch)->why;
-      auto st = c.Execute(**ch);
-      if (!st) return st.error();
-      ++tried;
-      g.done = st->outcome == "success";
+  // Each head view as an organized frame (on the registered 2 cm grid the
+  // 2.4 cm bar handles vanish): the centre view, then the upper cupboards.
+  for (const char* view : {"head_center", "head_up"}) {
+    if (goals[0].done && goals[1].done) break;
+    c.SetBase(c.start());  // look from where the robot started
+    if (auto s = c.Perceive({}, view); !s) return s;
+    auto cand = Candidates(c, "pull-open");
+    if (!cand) return cand.error();
+    for (Goal& g : goals) {
+      for (const auto& k : *cand) {
+        const geometry::Primitive& p = *c.Primitive(k.primitive);
+        if (BarOf(p) != g.bar || g.done || c.attempts() >= c.options().max_attempts) continue;
+        std::string why;
+        auto ch = c.Choose("pull-open", k.primitive, &why);
+        if (!ch) return ch.error();
+        if (!*ch) continue;
+        (*ch)->why = std::string("best pull-open candidate for a ") + g.what + "; " + (*ch)->why;
+        auto st = c.Execute(**ch);
+        if (!st) return st.error();
+        ++g.tried;
+        g.done = st->outcome == "success";
+      }
     }
-    if (!g.done) notes += std::string("; no ") + g.what + " opened (" + std::to_string(tried) + " tried)";
   }
+  std::string notes;
+  for (const Goal& g : goals)
+    if (!g.done) notes += std::string("; no ") + g.what + " opened (" + std::to_string(g.tried) + " tried)";
   const bool ok = goals[0].done && goals[1].done;
   return c.Finish(ok, std::string(ok ? "opened a drawer and a cupboard door" : "not both opened") + notes);
 }

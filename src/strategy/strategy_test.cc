@@ -201,16 +201,21 @@ TEST(StrategyTest, ClearPathRefutesTheFixedBoxAndPushesTheChair) {
   }
 }
 
-// The kitchen: pull-open only on what the belief offers; a success is a
-// joint that moved. (Perception finds no handle bars on the registered
-// kitchen views today, docs/STRATEGIES.md.)
-TEST(StrategyTest, KitchenPullsOpenOnlyWhatTheBeliefOffers) {
+// The kitchen: pull-open only on what the belief offers, and a drawer is
+// pulled open on a handle perceived in the organized centre view (a cupboard
+// door is not: a straight pull loses a handle that swings on an arc,
+// docs/STRATEGIES.md).
+TEST(StrategyTest, KitchenPullsOpenADrawerFromTheBelief) {
   const Report r = RunScenario("kitchen");
-  double moved = 0;
-  for (const auto& [name, v] : r.joints) moved = std::max(moved, std::fabs(v));
+  double drawer = 0;
+  for (const auto& [name, v] : r.joints)
+    if (name.rfind("drawer_", 0) == 0) drawer = std::max(drawer, std::fabs(v));
   for (const auto& s : r.steps) EXPECT_EQ(s.oac, "pull-open");
-  if (r.success) EXPECT_GT(moved, 0.05);
-  if (r.steps.empty()) EXPECT_NEAR(moved, 0, 1e-6);
+  EXPECT_GE(drawer, 0.1) << r.summary;  // open by at least 10 cm
+  bool handle = false;
+  for (const auto& s : r.steps)
+    for (const auto& b : s.bodies) handle |= s.outcome == "success" && b.rfind("drawer_", 0) == 0;
+  EXPECT_TRUE(handle) << r.summary;
 }
 
 // WALK-MAN: remove on the closest removable primitives, the valve only from a

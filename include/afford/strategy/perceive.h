@@ -31,6 +31,10 @@ struct PerceiveOptions {
   int threads = 0;             // capture and perception (0 = all cores)
   std::string name;            // scene name in the memory
   bool free_space = true;      // add the free-space observations
+  // One head view, perceived as the organized frame it is (finer than the
+  // registered 2 cm grid: bar handles survive); "" = every head view,
+  // registered (perception::RegisteredSceneOptions).
+  std::string view;
   fusion::FreeSpaceOptions free_space_options;
   Status Validate() const;
 };
