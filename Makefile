@@ -11,8 +11,12 @@ all: build
 deps:
 	@scripts/install-deps
 
+# PCL's CMake package announces optional I/O it leaves out ("io features related
+# to pcap/png will be disabled") on stderr; those two notices are dropped, every
+# other configure message (and the exit status) is kept.
 configure: deps
-	@cmake --preset $(PRESET) > /dev/null
+	@err=$$(cmake --preset $(PRESET) 2>&1 > /dev/null); rc=$$?; \
+	  printf '%s\n' "$$err" | grep -v -e 'io features related to' -e '^$$' >&2; exit $$rc
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)

@@ -11,6 +11,7 @@
 
 #include "afford/core/file.h"
 #include "afford/sim/hands.h"
+#include "afford/sim/validate.h"
 
 namespace afford::oac {
 namespace {
@@ -18,12 +19,8 @@ namespace {
 using nlohmann::json;
 using sim::RigidPose;
 
-float E(float b, float d) { return b + 0.5f * (1.0f - b - d); }
+float E(float b, float d) { return belief::Expected(belief::Mass{b, d}); }
 
-json PoseJson(const RigidPose& X) {
-  const Eigen::Quaterniond q(X.R);
-  return {{"position", {X.t.x(), X.t.y(), X.t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
-}
 
 // b, d of node at the pose (pair: at the pair, from the retained best pairs;
 // *bound = true when the pair is not among them and the weakest retained
@@ -296,9 +293,9 @@ Result<RunResult> Session::Impl::RunExecution(const Oac& o, std::size_t pi, cons
   details["measured"] = r.measured;
   details["required"] = min;
   details["parameters"] = *values;
-  details["base"] = PoseJson(pq.base);
+  details["base"] = sim::PoseToJson(pq.base);
   details["hand_poses"] = json::array();
-  for (const auto& X : r.poses) details["hand_poses"].push_back(PoseJson(X));
+  for (const auto& X : r.poses) details["hand_poses"].push_back(sim::PoseToJson(X));
   details["world"] = vs->world_path();
   memory::ActionRecord a;
   a.name = o.name;

@@ -59,15 +59,15 @@ std::set<std::string> InitialFacts(const fusion::FusedScene& f, std::size_t i, c
       float best_e = 0, best_b = 0;
       if (level == hierarchy::Level::kPrimitive) {
         best_b = ev.primitive_values[n].b;
-        best_e = best_b + 0.5f * (1 - ev.primitive_values[n].b - ev.primitive_values[n].d);
+        best_e = belief::Expected(ev.primitive_values[n]);
       } else if (level == hierarchy::Level::kPair) {
         for (const auto& bp : ev.best_pairs[n]) {
-          best_e = std::max(best_e, bp.b + 0.5f * (1 - bp.b - bp.d));
+          best_e = std::max(best_e, belief::Expected(belief::Mass{bp.b, bp.d}));
           best_b = std::max(best_b, bp.b);
         }
       } else if (const belief::Field* fld = f.Field(node, i)) {
         for (std::size_t j = 0; j < fld->size(); ++j) {
-          best_e = std::max(best_e, fld->b[j] + 0.5f * (1 - fld->b[j] - fld->d[j]));
+          best_e = std::max(best_e, belief::Expected(belief::Mass{fld->b[j], fld->d[j]}));
           best_b = std::max(best_b, fld->b[j]);
         }
       }

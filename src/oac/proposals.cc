@@ -8,13 +8,14 @@
 #include <sstream>
 
 #include "afford/sim/actions.h"
+#include "afford/sim/validate.h"
 
 namespace afford::oac {
 namespace {
 
 using sim::RigidPose;
 
-float E(float b, float d) { return b + 0.5f * (1.0f - b - d); }
+float E(float b, float d) { return belief::Expected(belief::Mass{b, d}); }
 
 // One candidate: pose indices and the OAC affordance's b, d there.
 struct Candidate {
@@ -187,10 +188,6 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
   return g;
 }
 
-nlohmann::json PoseJson(const RigidPose& X) {
-  const Eigen::Quaterniond q(X.R);
-  return {{"position", {X.t.x(), X.t.y(), X.t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
-}
 
 }  // namespace
 
@@ -256,7 +253,7 @@ std::string ProposalsJson(std::int64_t scene_id, const std::vector<ProposalGroup
     for (const auto& p : g.proposals) {
       nlohmann::json pj = {{"rank", p.rank}, {"poses", p.poses}, {"b", p.b}, {"d", p.d}, {"u", p.u}, {"E", p.e}};
       pj["hands"] = nlohmann::json::array();
-      for (const auto& X : p.X) pj["hands"].push_back(PoseJson(X));
+      for (const auto& X : p.X) pj["hands"].push_back(sim::PoseToJson(X));
       if (p.reach.shoulder >= 0) pj["shoulders"] = {p.reach.shoulder, p.reach.shoulder2};
       gj["proposals"].push_back(pj);
     }

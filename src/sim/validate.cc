@@ -19,14 +19,10 @@ fusion::Pose ObservationPose(const RigidPose& X) {
   return p;
 }
 
-namespace {
-
-nlohmann::json PoseJson(const RigidPose& X) {
+nlohmann::json PoseToJson(const RigidPose& X) {
   const Eigen::Quaterniond q(X.R);
   return {{"position", {X.t.x(), X.t.y(), X.t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
 }
-
-}  // namespace
 
 Result<std::string> ResolveWorld(const std::string& w) {
   std::error_code ec;
@@ -179,9 +175,9 @@ Result<ValidationStep> ValidationSession::ValidateAt(const std::string& affordan
   details["pose"] = pose;
   details["world"] = world_path_;
   details["robot"] = robot_.name;
-  details["base"] = PoseJson(world_->RobotBase());
-  details["hand_pose"] = PoseJson(st.X_WE);
-  if (X_WE2) details["hand_pose2"] = PoseJson(st.X_WE2);
+  details["base"] = PoseToJson(world_->RobotBase());
+  details["hand_pose"] = PoseToJson(st.X_WE);
+  if (X_WE2) details["hand_pose2"] = PoseToJson(st.X_WE2);
   memory::ActionRecord a;
   a.scene_id = scene_id_;
   a.name = action_name.empty() ? "validate-" + std::string(ToString(*type)) : action_name;

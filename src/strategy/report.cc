@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "afford/geometry/polygon.h"
+#include "afford/sim/validate.h"
 
 namespace afford::strategy {
 namespace {
@@ -18,10 +19,6 @@ namespace {
 using geometry::polygon::Vec2;
 using nlohmann::json;
 
-json PoseJson(const sim::RigidPose& X) {
-  const Eigen::Quaterniond q(X.R);
-  return {{"position", {X.t.x(), X.t.y(), X.t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
-}
 
 double Round(double v, double unit) { return std::round(v / unit) * unit; }
 
@@ -139,7 +136,7 @@ std::string ReportJson(const Report& r) {
   json steps = json::array();
   for (const auto& s : r.steps) {
     json poses = json::array();
-    for (const auto& X : s.poses) poses.push_back(PoseJson(X));
+    for (const auto& X : s.poses) poses.push_back(sim::PoseToJson(X));
     steps.push_back({{"oac", s.oac},
                      {"primitive", s.primitive},
                      {"scene", s.scene},
@@ -152,14 +149,14 @@ std::string ReportJson(const Report& r) {
                      {"measured", Round(s.measured, 1e-4)},
                      {"action", s.action},
                      {"observation", s.observation},
-                     {"base", PoseJson(s.base)},
+                     {"base", sim::PoseToJson(s.base)},
                      {"poses", poses},
                      {"reason", s.reason}});
   }
   json per = json::array();
   for (const auto& p : r.perceptions)
     per.push_back({{"scene", p.scene},
-                   {"base", PoseJson(p.base)},
+                   {"base", sim::PoseToJson(p.base)},
                    {"views", p.views},
                    {"primitives", p.primitives},
                    {"free_space_blocked", p.free_space_blocked},

@@ -79,7 +79,9 @@ TEST(StrategyTest, DoorLockedLeafHoldsFreeLeafGivesWay) {
 void ExpectValveConsistent(const Report& r, const std::string& joint) {
   for (const auto& s : r.steps) EXPECT_EQ(s.oac, "bi-turn");
   ASSERT_TRUE(r.joints.count(joint)) << joint;
-  if (r.success) EXPECT_GE(std::fabs(r.joints.at(joint)), M_PI / 2 - 0.1) << r.summary;
+  if (r.success) {
+    EXPECT_GE(std::fabs(r.joints.at(joint)), M_PI / 2 - 0.1) << r.summary;
+  }
 }
 
 // The bundled valve: perception finds no round primitive on the spoked wheel
@@ -223,7 +225,9 @@ TEST(StrategyTest, KitchenPullsOpenADrawerFromTheBelief) {
 TEST(StrategyTest, WalkmanRemovesBeforeTurning) {
   const Report r = RunScenario("walkman");
   for (const auto& s : r.steps) EXPECT_TRUE(s.oac == "remove" || s.oac == "bi-turn") << s.oac;
-  if (r.success) EXPECT_GE(std::fabs(r.joints.at("T5_turn")), M_PI / 2 - 0.1);
+  if (r.success) {
+    EXPECT_GE(std::fabs(r.joints.at("T5_turn")), M_PI / 2 - 0.1);
+  }
   EXPECT_FALSE(r.perceptions.empty());
 }
 

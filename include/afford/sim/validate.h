@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,8 @@ Result<std::string> ResolveWorld(const std::string& path_or_name);
 // An end-effector pose as an observation stores it (float position and a
 // unit quaternion w, x, y, z).
 fusion::Pose ObservationPose(const RigidPose& X);
+// A pose as JSON (provenance, reports): {"position": [x, y, z], "rotation": [w, x, y, z]}.
+nlohmann::json PoseToJson(const RigidPose& X);
 
 struct ValidationOptions {
   float eta = fusion::kEtaValidation;  // certainty of each validation observation
