@@ -95,16 +95,16 @@ if(AFFORD_FUZZ)  # PCL for the standalone cloud targets (as in src/perception)
     add_library(MPI::MPI_C INTERFACE IMPORTED)
   endif()
   find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+  find_package(mujoco 2.2 REQUIRED)  # the standalone world target
 endif()
 afford_fuzz_readers(clouds SOURCES src/perception/cloud_io.cc src/perception/cloud_header.cc
                     DEPS afford::perception)
 afford_fuzz_readers(primitives SOURCES src/io/primitives_json.cc DEPS afford::io)
 afford_fuzz_readers(hierarchy SOURCES src/hierarchy/hierarchy.cc DEPS afford::hierarchy)
 afford_fuzz_readers(robot SOURCES src/hierarchy/embodiment.cc DEPS afford::hierarchy)
-afford_fuzz_readers(preset SOURCES src/perception/preset.cc DEPS afford::perception)
-# The pose list reader lives in registration.cc with PCL's ICP, whose sanitized
-# compile takes many minutes: its replay links the normal (uninstrumented) copy.
-afford_fuzz_readers(poses SOURCES DEPS afford::perception)
+# The preset reader and the option checks it calls (options.cc) are free of PCL.
+afford_fuzz_readers(preset SOURCES src/perception/preset.cc src/perception/options.cc
+                    DEPS afford::perception)
 afford_fuzz_readers(world SOURCES src/sim/world.cc DEPS afford::sim)
 
 set(cloud_libs afford::core Eigen3::Eigen ${PCL_LIBRARIES})
@@ -113,9 +113,13 @@ afford_add_fuzz_target(ply READERS clouds DEPS afford::perception STANDALONE ${c
 afford_add_fuzz_target(primitives READERS primitives DEPS afford::io SEEDS data/scenes)
 afford_add_fuzz_target(hierarchy READERS hierarchy DEPS afford::hierarchy SEEDS data/hierarchy)
 afford_add_fuzz_target(robot READERS robot DEPS afford::hierarchy SEEDS data/robots)
-afford_add_fuzz_target(preset READERS preset DEPS afford::perception SEEDS data/presets)
-afford_add_fuzz_target(poses READERS poses DEPS afford::perception)
-afford_add_fuzz_target(world READERS world DEPS afford::sim)
+afford_add_fuzz_target(preset READERS preset DEPS afford::perception SEEDS data/presets
+                       STANDALONE afford::core Eigen3::Eigen nlohmann_json::nlohmann_json)
+# The pose list reader is cloud_io.cc's (it parses poses as `--pose` does).
+afford_add_fuzz_target(poses READERS clouds DEPS afford::perception STANDALONE ${cloud_libs})
+# world.cc alone: the MJCF loader needs MuJoCo and core, not the camera or perception.
+afford_add_fuzz_target(world READERS world DEPS afford::sim
+                       STANDALONE afford::core Eigen3::Eigen mujoco::mujoco nlohmann_json::nlohmann_json)
 
 # Every malformed input through the command line, bounded in memory and time
 # (fuzz/cli_robustness_test.sh); ../shared/data/robustness too when present.

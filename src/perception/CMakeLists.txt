@@ -15,6 +15,7 @@ afford_add_library(perception
   SOURCES
     cloud_io.cc
     cloud_header.cc
+    options.cc  # option validation, method names, preset defaults (no PCL)
     preprocess.cc
     registration.cc
     labelled.cc  # segments from given point labels (include/afford/perception/labelled.h)

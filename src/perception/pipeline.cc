@@ -24,51 +24,6 @@ void SetLibraryDiagnostics(bool verbose) {
   pcl::console::setVerbosityLevel(verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
 }
 
-Status PipelineOptions::Validate() const {
-  if (Status s = preprocess.Validate(); !s) return s;
-  if (Status s = segmentation.Validate(); !s) return s;
-  if (Status s = primitives.Validate(); !s) return s;
-  if (up && (!up->allFinite() || up->norm() < 1e-9)) return Fail("up: expected a non-zero vector");
-  if (threads < 0) return Fail("threads: expected >= 0");
-  return {};
-}
-
-PipelineOptions DefaultOptions() {
-  PipelineOptions o;
-  o.name = "default";
-  o.preprocess.voxel_leaf = 0;
-  o.preprocess.grid_step = 2;
-  o.preprocess.normals = NormalMethod::kAuto;
-  o.segmentation.method = SegmentationMethod::kOrganized;
-  o.primitives.method = PrimitiveMethod::kFit;
-  return o;
-}
-
-PipelineOptions ThesisOptions() {
-  PipelineOptions o;
-  o.name = "thesis";
-  o.preprocess.voxel_leaf = 0.02;
-  o.preprocess.normals = NormalMethod::kKnn;
-  o.segmentation.method = SegmentationMethod::kLccp;  // supervoxels + LCCP (§3.1)
-  o.segmentation.min_segment_size = 3;                // supervoxels
-  o.primitives.method = PrimitiveMethod::kRansac;
-  o.primitives.distance_threshold = 0.01;
-  o.primitives.min_inliers = 10;
-  o.primitives.tau_min = 10;
-  o.open_extents = false;  // the thesis decides Movable/Fixed from the visible box
-  o.threads = 1;
-  return o;
-}
-
-PipelineOptions RegisteredSceneOptions(int threads) {
-  PipelineOptions o = DefaultOptions();
-  o.preprocess.voxel_leaf = 0.02;  // a registered cloud is unorganized: PCL's 2 cm grid
-  o.segmentation.method = SegmentationMethod::kRegion;
-  o.up = Eigen::Vector3d::UnitZ();
-  o.threads = threads;
-  return o;
-}
-
 Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::string* note) {
   if (Status s = in.Validate(); !s) return s.error();
   internal::QuietPcl();

@@ -15,36 +15,6 @@
 
 namespace afford::perception {
 
-std::string_view ToString(NormalMethod m) {
-  switch (m) {
-    case NormalMethod::kAuto: return "auto";
-    case NormalMethod::kIntegralImage: return "integral";
-    case NormalMethod::kKnn: return "knn";
-  }
-  return "?";
-}
-
-Result<NormalMethod> NormalMethodFromString(std::string_view s) {
-  if (s == "auto") return NormalMethod::kAuto;
-  if (s == "integral") return NormalMethod::kIntegralImage;
-  if (s == "knn") return NormalMethod::kKnn;
-  return Fail("normals '", s, "': expected auto, integral or knn");
-}
-
-Status PreprocessOptions::Validate() const {
-  if (!(voxel_leaf >= 0) || !std::isfinite(voxel_leaf))
-    return Fail("preprocess.voxel_leaf: expected a number >= 0, got ", voxel_leaf);
-  if (grid_step < 1 || grid_step > 16) return Fail("preprocess.grid_step: expected 1..16, got ", grid_step);
-  if (normal_window < 1 || normal_window > 32)
-    return Fail("preprocess.normal_window: expected 1..32, got ", normal_window);
-  if (knn < 3) return Fail("preprocess.knn: expected >= 3, got ", knn);
-  if (!(max_depth_change > 0)) return Fail("preprocess.max_depth_change: expected > 0");
-  if (!(noise_factor >= 0) || !std::isfinite(noise_factor)) return Fail("preprocess.noise_factor: expected >= 0");
-  if (!(min_tolerance > 0) || !std::isfinite(min_tolerance)) return Fail("preprocess.min_tolerance: expected > 0 (m)");
-  if (crop && crop->isEmpty()) return Fail("preprocess.crop: empty box (min > max)");
-  return {};
-}
-
 namespace {
 
 void KnnNormals(const PreprocessOptions& o, Frame* f) {

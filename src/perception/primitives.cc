@@ -2,6 +2,8 @@
 // thesis's Algorithm 1 with PCL's SACSegmentation ("ransac").
 #include "afford/perception/primitives.h"
 
+#include "afford/geometry/polygon.h"
+
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/point_cloud.h>
@@ -28,89 +30,17 @@ namespace afford::perception {
 using geometry::Vec2;
 using geometry::Vec3;
 
-std::string_view ToString(PrimitiveMethod m) { return m == PrimitiveMethod::kFit ? "fit" : "ransac"; }
-
-Result<PrimitiveMethod> PrimitiveMethodFromString(std::string_view s) {
-  if (s == "fit") return PrimitiveMethod::kFit;
-  if (s == "ransac" || s == "algorithm1") return PrimitiveMethod::kRansac;
-  return Fail("primitives '", s, "': expected fit or ransac");
-}
-
-Status PrimitiveOptions::Validate() const {
-  auto pos = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!pos(distance_threshold)) return Fail("primitives.distance_threshold: expected > 0");
-  if (!(normal_weight >= 0 && normal_weight <= 1)) return Fail("primitives.normal_weight: expected [0, 1]");
-  if (max_iterations < 1) return Fail("primitives.max_iterations: expected >= 1");
-  if (tau_min < 3 || tau_max <= tau_min) return Fail("primitives.tau_min/tau_max: expected 3 <= tau_min < tau_max");
-  if (min_inliers < 3) return Fail("primitives.min_inliers: expected >= 3");
-  if (!pos(cluster_tolerance)) return Fail("primitives.cluster_tolerance: expected > 0");
-  if (!(plane_preference >= 1)) return Fail("primitives.plane_preference: expected >= 1");
-  if (!(hull_alpha > 0) || !std::isfinite(hull_alpha)) return Fail("primitives.hull_alpha: expected > 0 (m)");
-  if (!pos(min_radius) || max_radius <= min_radius) return Fail("primitives.min_radius/max_radius: expected 0 < min < max");
-  if (!(curved_segment_share > 0 && curved_segment_share <= 1)) return Fail("primitives.curved_segment_share: expected (0, 1]");
-  if (!pos(max_cylinder_length)) return Fail("primitives.max_cylinder_length: expected > 0");
-  if (!pos(thin_min_radius) || thin_max_radius <= thin_min_radius)
-    return Fail("primitives.thin_min_radius/thin_max_radius: expected 0 < min < max (m)");
-  if (!pos(thin_band)) return Fail("primitives.thin_band: expected > 0 (m)");
-  if (!pos(thin_noise_factor)) return Fail("primitives.thin_noise_factor: expected > 0");
-  if (!(thin_plane_ratio >= 1) || !std::isfinite(thin_plane_ratio)) return Fail("primitives.thin_plane_ratio: expected >= 1");
-  if (!(thin_elongation >= 0) || !std::isfinite(thin_elongation)) return Fail("primitives.thin_elongation: expected >= 0");
-  return {};
-}
-
 // ---------------------------------------------------------------- hulls
-std::vector<Vec2> ConvexHull2D(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) return p;
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Vec2> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
+// The convex hull, signed area and simplicity test are geometry's
+// (geometry/polygon.h, one polygon module; DECISIONS 23).
+std::vector<Vec2> ConvexHull2D(std::vector<Vec2> p) { return geometry::polygon::ConvexHull(std::move(p)); }
 
 namespace {
 
-double SignedArea(const std::vector<Vec2>& poly) {
-  double a = 0;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vec2& p = poly[i];
-    const Vec2& q = poly[(i + 1) % poly.size()];
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * a;
-}
-
-bool SegmentsCross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
-    const double v = (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
-    return (v > 1e-15) - (v < -1e-15);
-  };
-  return orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0;
-}
-
-bool IsSimple(const std::vector<Vec2>& poly) {
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;
-      if (SegmentsCross(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n])) return false;
-    }
-  return true;
-}
+using geometry::polygon::SignedArea;
+// Edges cross only beyond 1e-15 m² in the cross product (sub-nanometre
+// hull vertices are not taken for crossings).
+bool IsSimple(const std::vector<Vec2>& poly) { return geometry::polygon::IsSimple(poly, 1e-15); }
 
 // Douglas-Peucker on the open chain p[lo..hi]: marks the vertices to keep.
 void DouglasPeucker(const std::vector<Vec2>& p, std::size_t lo, std::size_t hi, double tol,

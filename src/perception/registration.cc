@@ -8,62 +8,9 @@
 #include <pcl/search/kdtree.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
 #include <unordered_set>
 
-#include "afford/core/file.h"
-
 namespace afford::perception {
-
-Status RegistrationOptions::Validate() const {
-  if (!(icp_max_distance > 0)) return Fail("registration.icp_max_distance: expected > 0");
-  if (icp_iterations < 1) return Fail("registration.icp_iterations: expected >= 1");
-  if (!(dedup_leaf >= 0)) return Fail("registration.dedup_leaf: expected >= 0");
-  return {};
-}
-
-Result<std::vector<PosedFile>> LoadPoseList(const std::string& path) {
-  auto text = ReadFile(path, "pose list");
-  if (!text) return text.error();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(*text);
-  } catch (const std::exception& e) {
-    return Fail(path, ": not valid JSON (", e.what(), ")");
-  }
-  if (!j.is_object() || !j.contains("schema") || j["schema"] != "afford.poses/1")
-    return Fail(path, ": expected {\"schema\": \"afford.poses/1\", \"clouds\": [...]}");
-  if (!j.contains("clouds") || !j["clouds"].is_array() || j["clouds"].empty())
-    return Fail(path, ": clouds: expected a non-empty list");
-  const auto dir = std::filesystem::path(path).parent_path();
-  std::vector<PosedFile> out;
-  for (std::size_t k = 0; k < j["clouds"].size(); ++k) {
-    const auto& c = j["clouds"][k];
-    const std::string where = path + ": clouds[" + std::to_string(k) + "]";
-    if (!c.is_object() || !c.contains("file") || !c["file"].is_string())
-      return Fail(where, ".file: expected a file name");
-    PosedFile pf;
-    std::filesystem::path f = c["file"].get<std::string>();
-    pf.file = f.is_absolute() ? f.string() : (dir / f).string();
-    if (c.contains("pose")) {
-      const auto& p = c["pose"];
-      if (!p.is_array()) return Fail(where, ".pose: expected 7 or 16 numbers");
-      std::string text;
-      for (const auto& v : p) {
-        if (!v.is_number()) return Fail(where, ".pose: expected numbers");
-        text += std::to_string(v.get<double>()) + " ";
-      }
-      auto pose = ParsePose(text);
-      if (!pose.ok()) return Fail(where, ".pose: ", pose.message());
-      pf.pose = *pose;
-    }
-    out.push_back(std::move(pf));
-  }
-  return out;
-}
 
 Result<Cloud> Register(std::vector<Cloud> clouds, const RegistrationOptions& o,
                        std::vector<RigidPose>* refined) {

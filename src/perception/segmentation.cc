@@ -18,42 +18,6 @@
 
 namespace afford::perception {
 
-std::string_view ToString(SegmentationMethod m) {
-  switch (m) {
-    case SegmentationMethod::kOrganized: return "organized";
-    case SegmentationMethod::kLccp: return "lccp";
-    case SegmentationMethod::kRegion: return "region";
-    case SegmentationMethod::kEuclidean: return "euclidean";
-    case SegmentationMethod::kNone: return "none";
-  }
-  return "?";
-}
-
-Result<SegmentationMethod> SegmentationMethodFromString(std::string_view s) {
-  if (s == "organized") return SegmentationMethod::kOrganized;
-  if (s == "lccp") return SegmentationMethod::kLccp;
-  if (s == "region") return SegmentationMethod::kRegion;
-  if (s == "euclidean") return SegmentationMethod::kEuclidean;
-  if (s == "none") return SegmentationMethod::kNone;
-  return Fail("segmentation '", s, "': expected organized, lccp, region, euclidean or none");
-}
-
-Status SegmentationOptions::Validate() const {
-  auto pos = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!pos(neighbor_distance)) return Fail("segmentation.neighbor_distance: expected > 0");
-  if (!pos(neighbor_angle) || neighbor_angle > M_PI) return Fail("segmentation.neighbor_angle: expected (0, pi]");
-  if (min_patch_cells < 1) return Fail("segmentation.min_patch_cells: expected >= 1");
-  if (!pos(step_tolerance)) return Fail("segmentation.step_tolerance: expected > 0 (m)");
-  if (!(convex_tolerance >= 0)) return Fail("segmentation.convex_tolerance: expected >= 0");
-  if (!pos(voxel_resolution) || !pos(seed_resolution) || seed_resolution < voxel_resolution)
-    return Fail("segmentation.voxel_resolution/seed_resolution: expected 0 < voxel <= seed");
-  if (!pos(smoothness)) return Fail("segmentation.smoothness: expected > 0");
-  if (!pos(cluster_tolerance)) return Fail("segmentation.cluster_tolerance: expected > 0");
-  if (region_neighbors < 3) return Fail("segmentation.region_neighbors: expected >= 3");
-  if (min_segment_size < 1) return Fail("segmentation.min_segment_size: expected >= 1");
-  return {};
-}
-
 namespace {
 
 template <class PointT>

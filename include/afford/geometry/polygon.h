@@ -1,6 +1,8 @@
 // afford/geometry/polygon.h — 2-D polygon helpers (vertices as Eigen 2-vectors,
 // any unit) shared by the primitives, sampling and the grasp-volume extents.
-// (perception/primitives.cc still has its own hull; see DECISIONS 23.)
+// perception's plane hulls are these too (one polygon module, DECISIONS 23):
+// polygon_hull.cc (SignedArea, IsSimple, ConvexHull) is compiled without
+// floating-point contraction, so they give the same bits in every library.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,9 +21,9 @@ void RemoveDuplicates(std::vector<Vec2>* p, double tol);
 // product |e × (v − e0)| (units²; 0: exact signs; touching and collinear
 // edges never cross). O(n²).
 bool IsSimple(const std::vector<Vec2>& p, double tol = 0);
-// Andrew's monotone chain, counter-clockwise, collinear points dropped.
-// Exact duplicate points are expected to be removed by the caller when fewer
-// than three distinct points may remain (they are returned as given).
+// Andrew's monotone chain, counter-clockwise, collinear and exactly
+// duplicated points dropped; fewer than three distinct points come back
+// sorted (x, then y).
 std::vector<Vec2> ConvexHull(std::vector<Vec2> pts);
 
 struct Rectangle {
