@@ -1,6 +1,6 @@
 # The core layer every stage uses: Result/Status, reading a file, the data
 # directory, thread counts, the always-on check, the version.
-afford_add_library(core SOURCES check.cc data_dir.cc file.cc threads.cc version.cc)
+afford_add_library(core SOURCES check.cc data_dir.cc file.cc result.cc threads.cc version.cc)
 target_compile_features(afford_core PUBLIC cxx_std_20)
 # ResolveThreads() defers to omp_get_max_threads() as the stages did.
 target_link_libraries(afford_core PRIVATE OpenMP::OpenMP_CXX)

@@ -12,6 +12,7 @@
 #include "afford/core/check.h"
 #include "afford/core/data_dir.h"
 #include "afford/core/file.h"
+#include "afford/core/result.h"
 #include "afford/core/threads.h"
 #include "afford/core/version.h"
 #include "core/test_datasets.h"
@@ -98,3 +99,12 @@ TEST(DatasetsTest, MissingDatasetNamesTheFolderAndTheFix) {
 
 }  // namespace
 }  // namespace afford
+
+// A newline inside a piece (a JSON key with "\n" in a preset, found by
+// fuzz_preset) must not break the one-line message contract.
+TEST(FailTest, ControlCharactersInPiecesAreEscaped) {
+  const std::string key = std::string("mi\n_segment\tsize") + '\0' + "x";
+  const afford::Error e = afford::Fail("p.json: segmentation: unknown key '", key, "'");
+  EXPECT_EQ(e.message, "p.json: segmentation: unknown key 'mi\\n_segment\\tsize\\x00x'");
+  EXPECT_EQ(afford::Fail("caf\xc3\xa9 ", 3).message, "caf\xc3\xa9 3");  // UTF-8 is kept
+}

@@ -73,12 +73,17 @@ std::string to_piece(N n) {
   }
 }
 
+// An error message is one line whatever its pieces hold: control characters
+// (a newline in a JSON key a file names, a NUL in a header) are written as
+// C escapes ("\n", "\x00").
+std::string OneLineMessage(std::string s);
+
 // Builds an Error from pieces: Fail("file.json: ", field, ": expected ...").
 template <class... Parts>
 Error Fail(const Parts&... parts) {
   std::string s;
   ((s += to_piece(parts)), ...);
-  return Error{std::move(s)};
+  return Error{OneLineMessage(std::move(s))};
 }
 
 }  // namespace afford
