@@ -84,6 +84,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/oac)
 add_subdirectory(src/strategy)
 add_subdirectory(apps/afford)
+add_subdirectory(web web-cmake)  # the pilot front end (npm, esbuild) into build/web; skipped without node/npm
 add_subdirectory(examples)
 if(AFFORD_BUILD_PYTHON AND NOT AFFORD_SANITIZE)
   add_subdirectory(python)  # the afford Python module, over the public headers

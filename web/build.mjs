@@ -1,0 +1,30 @@
+// Bundles the pilot page with esbuild: web/src → OUTDIR (index.html, app.js,
+// app.css). OUTDIR: `--outdir DIR`, else $AFFORD_WEB_OUT, else ../build/web.
+//   node build.mjs [--outdir DIR] [--dev]
+import { build } from 'esbuild';
+import { copyFileSync, mkdirSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const args = process.argv.slice(2);
+const at = args.indexOf('--outdir');
+const outdir = resolve(at >= 0 ? args[at + 1] : process.env.AFFORD_WEB_OUT ?? join(here, '..', 'build', 'web'));
+const dev = args.includes('--dev');
+
+mkdirSync(outdir, { recursive: true });
+const result = await build({
+  entryPoints: [join(here, 'src', 'app.ts')],
+  outfile: join(outdir, 'app.js'),
+  bundle: true,
+  format: 'iife',
+  target: 'es2020',
+  minify: !dev,
+  sourcemap: dev,
+  legalComments: 'none',
+  metafile: true,
+  logLevel: 'warning',
+});
+for (const f of ['index.html', 'app.css']) copyFileSync(join(here, 'src', f), join(outdir, f));
+const bytes = Object.values(result.metafile.outputs).reduce((s, o) => s + o.bytes, 0);
+console.log(`web: ${outdir} (app.js ${(bytes / 1024).toFixed(0)} KiB)`);

@@ -1,0 +1,80 @@
+// app.ts — the pilot page (thesis Fig. 6.4): connects to afford.pilot/1,
+// keeps the latest state, and wires the five widgets A–E, ★ Why this pose,
+// ★ bandwidth, the control indicator and the emergency stop.
+// window.afford is a small hook for the end-to-end tests (web/tests/e2e.mjs).
+import { newState, type Context } from './context';
+import { byTestId } from './dom';
+import { PilotClient, socketUrl, type Vec3 } from './protocol';
+import { SceneView } from './scene';
+import { affordancesWidget } from './widgets/affordances';
+import { executionWidget } from './widgets/execution';
+import { explainWidget } from './widgets/explain';
+import { pipelineWidget } from './widgets/pipeline';
+import { setupWidget } from './widgets/setup';
+import { statusWidgets } from './widgets/status';
+
+function main(): void {
+  const client = new PilotClient(socketUrl(window.location));
+  const view = new SceneView(byTestId('widget-c'));
+  const subscribers: ((what: string) => void)[] = [];
+  const ctx: Context = {
+    client, view, state: newState(),
+    log: () => {},
+    changed: (what) => subscribers.forEach((fn) => fn(what)),
+    listen: (fn) => { subscribers.push(fn); },
+  };
+  const { state } = ctx;
+
+  client.on('welcome', (w) => {
+    state.welcome = w;
+    byTestId('world').textContent = `${w.world} · ${w.robot} · ${w.protocol}`;
+    ctx.changed('control');
+    ctx.log(`welcome: client ${w.client} as ${w.role}`);
+  });
+  client.on('state', (s) => {
+    state.control = s.control; state.running = s.running; state.base = s.base; state.hands = s.hands ?? [];
+    view.setRobot(s.base ?? null, state.hands);
+    ctx.changed('control');
+    if (s.selection) { state.selection = { type: 'selection', ...s.selection }; ctx.changed('selection'); }
+  });
+  client.on('control', (c) => { state.control = c.pilot; ctx.changed('control'); });
+  client.on('scene', (s) => {
+    state.scene = s;
+    view.setPrimitives(s.primitives);
+    if (state.field && !s.primitives.some((p) => p.id === state.field!.primitive)) { state.field = null; view.setField(null); }
+    ctx.changed('scene');
+  });
+  client.on('selection', (s) => {
+    const changedPrimitive = s.primitive !== state.selection?.primitive;
+    state.selection = s;
+    view.highlight(s.primitive);
+    if (changedPrimitive && s.primitive !== null) view.focus(s.primitive);
+    if (changedPrimitive && state.field && state.field.primitive !== s.primitive) { state.field = null; view.setField(null); }
+    ctx.changed('selection');
+  });
+  view.onPick = (id) => {
+    if (id !== null) client.send({ type: 'command', command: { command: 'select', primitive: id } });
+  };
+
+  pipelineWidget(ctx);
+  setupWidget(ctx);
+  affordancesWidget(ctx);
+  executionWidget(ctx);
+  explainWidget(ctx);
+  statusWidgets(ctx);
+
+  const role = new URLSearchParams(window.location.search).get('role') === 'viewer' ? 'viewer' : 'pilot';
+  client.onOpen = () => client.send({ type: 'hello', role, bandwidth: 'low' });
+  client.connect();
+
+  (window as unknown as { afford: unknown }).afford = {
+    client, state, view,
+    nudge: (dx: number, dy: number, dz: number) => view.nudge([dx, dy, dz] as Vec3),
+    screenOf: (id: number) => view.screenOf(id),
+    gizmoScreen: () => view.gizmoScreen(),
+    fieldPoints: () => view.fieldPoints(),
+    cloudStages: () => view.cloudStages(),
+  };
+}
+
+main();
