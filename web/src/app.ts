@@ -41,7 +41,10 @@ function main(): void {
   client.on('scene', (s) => {
     state.scene = s;
     view.setPrimitives(s.primitives);
-    if (state.field && !s.primitives.some((p) => p.id === state.field!.primitive)) { state.field = null; view.setField(null); }
+    // The field shown is of the previous scene: fetch it again (new evidence) or drop it.
+    const f = state.field;
+    if (f && s.primitives.some((p) => p.id === f.primitive)) client.send({ type: 'field', ...f });
+    else if (f) { state.field = null; view.setField(null); }
     ctx.changed('scene');
   });
   client.on('selection', (s) => {

@@ -134,7 +134,10 @@ export class PilotClient {
       this.emit({ type: 'log', time: new Date().toISOString(), line: `connected to ${this.url}` });
       this.onOpen();
     };
-    ws.onclose = (e) => this.emit({ type: 'log', time: new Date().toISOString(), line: `connection closed (${e.code})` });
+    ws.onclose = (e) => {
+      this.emit({ type: 'log', time: new Date().toISOString(), line: `connection closed (${e.code}); reconnecting in 2 s` });
+      setTimeout(() => this.connect(), 2000);
+    };
     ws.onmessage = (e) => this.receive(String(e.data));
   }
 

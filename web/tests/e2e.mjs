@@ -24,7 +24,7 @@ const here = dirname(fileURLToPath(import.meta.url));
 const ARTEFACTS = resolve(process.env.ARTEFACTS ?? join(here, '..', '..', 'build', 'web-artefacts'));
 const TIMEOUT = 1000 * Number(process.env.E2E_TIMEOUT_S ?? 180);
 const ARGS = ['--headless=new', '--no-sandbox', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'];
-const VIEWPORT = { width: 1600, height: 1000 };
+const VIEWPORT = { width: 1600, height: 1080 };
 // 1 Mbit/s each way, 40 ms latency; the page must show the scene within
 // USABLE_S there. Generous on purpose: the bundle alone (~620 KiB) needs ~5 s.
 const THROTTLE = { offline: false, latency: 40, downloadThroughput: 1e6 / 8, uploadThroughput: 1e6 / 8 };
@@ -129,11 +129,19 @@ async function mainRun(browser, url) {
   await page.waitForFunction((u) => window.afford.state.selection.undo > u, undo0, { timeout: 5000 }).catch(() => {});
   const dragged = await page.evaluate((u) => window.afford.state.selection.undo > u, undo0);
   results.push({ name: 'mouse drag on the gizmo (informative)', ok: true, detail: dragged ? 'moved the hand' : 'missed the handle' });
-  console.log(`info - a mouse drag on the gizmo's x handle ${dragged ? 'moved the hand' : 'did not catch the handle'}`);
+  console.log(`info - a mouse drag on the gizmo's x handle ${dragged ? 'moved the hand (undone)' : 'did not catch the handle'}`);
+  if (dragged) {
+    await page.click(tid('undo'));
+    await page.waitForFunction((u) => window.afford.state.selection.undo === u, undo0, { timeout: 20000 }).catch(() => {});
+  }
+  // Nudges go along the primitive's axis (a pipe: along it, so the grasp still holds), else up.
+  const prim = scene.primitives.find((p) => p.id === want);
+  const axis = prim.shape?.axis ?? [0, 0, 1], norm = Math.hypot(...axis);
+  const along = (m) => axis.map((x) => (m * x) / norm);
 
   const undo1 = await page.evaluate(() => window.afford.state.selection.undo);
   const sent = await page.evaluate(() => window.afford.client.bytesOut);
-  await page.evaluate(() => window.afford.nudge(0, 0.02, 0.01));
+  await page.evaluate((d) => window.afford.nudge(...d), along(0.02));
   await page.waitForFunction((u) => window.afford.state.selection.undo > u, undo1, { timeout: 20000 }).catch(() => {});
   check('a nudge sends the pose (undo depth grows)', await page.evaluate((u) => window.afford.state.selection.undo > u, undo1));
   check('b, d, u, E shown live', /\d\.\d+/.test(await page.locator(tid('belief-readout')).innerText()),
@@ -143,7 +151,7 @@ async function mainRun(browser, url) {
   await page.click(tid('undo'));
   await page.waitForFunction((u) => window.afford.state.selection.undo < u, undo2, { timeout: 20000 }).catch(() => {});
   check('undo reverts one adjustment', await page.evaluate((u) => window.afford.state.selection.undo === u - 1, undo2));
-  await page.evaluate(() => window.afford.nudge(0, 0.01, 0));
+  await page.evaluate((d) => window.afford.nudge(...d), along(0.01));
 
   // B: a stage cloud on request, and the camera image.
   await page.check(tid('cloud-toggle-segmented'));
@@ -184,6 +192,13 @@ async function mainRun(browser, url) {
   await page.click(tid('stop'));
   await page.waitForFunction((s) => document.querySelector(s).textContent === 'stopped', tid('exec-status'), { timeout: 10000 }).catch(() => {});
   check('STOP is acknowledged (stopped)', (await page.locator(tid('exec-status')).innerText()) === 'stopped');
+  // A second page asking to view: a viewer while this one is in control.
+  const viewer = await browser.newPage({ viewport: VIEWPORT });
+  await viewer.goto(`${url}${url.includes('?') ? '&' : '?'}role=viewer`);
+  await viewer.waitForFunction(() => window.afford?.state.welcome !== null, null, { timeout: 30000 }).catch(() => {});
+  const role = await viewer.locator(tid('role')).innerText();
+  check('a second page is a viewer', /^viewer/.test(role), role);
+  await viewer.close();
   check('no page errors', errors.length === 0, errors.join('; '));
   const bytes = await page.evaluate(() => ({ in: window.afford.client.bytesIn, out: window.afford.client.bytesOut }));
   await page.close();

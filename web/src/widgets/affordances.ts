@@ -33,7 +33,7 @@ export function affordancesWidget(ctx: Context): void {
         class: `aff${f && f.primitive === p.id && f.affordance === a.node ? ' on' : ''}`,
         testid: `affordance-${p.id}-${a.node}`,
         onclick: (e: Event) => { e.stopPropagation(); if (p.id !== sel) select(p); showField(p, a.node); },
-      }, h('span', {}, a.node), h('span', { class: 'e', style: `color:${beliefCss(a.max_e)}` }, fmt(a.max_e)),
+      }, h('span', {}, a.node), h('span', { class: 'val', style: `color:${beliefCss(a.max_e)}` }, fmt(a.max_e)),
       h('span', { class: 'muted' }, `${a.above_half} > ½`)));
       return h('li', { class: `prim${p.id === sel ? ' on' : ''}`, testid: `primitive-${p.id}`, onclick: () => select(p) },
         h('div', { class: 'head', testid: `primitive-${p.id}-head` }, `#${p.id} ${p.type}${p.name ? ` — ${p.name}` : ''}`), h('ul', {}, ...affs));
@@ -50,7 +50,7 @@ export function affordancesWidget(ctx: Context): void {
       class: `oac${sel?.oac === o.name ? ' on' : ''}`, testid: `oac-${o.name}`,
       onclick: () => ctx.client.send({ type: 'command', command: { command: 'oac', name: o.name } }),
     }, h('span', {}, o.name), h('span', { class: 'muted' }, `${o.kind}, ${o.affordance}`),
-    h('span', { class: 'e', style: `color:${beliefCss(a!.max_e)}` }, fmt(a!.max_e)))));
+    h('span', { class: 'val', style: `color:${beliefCss(a!.max_e)}` }, fmt(a!.max_e)))));
     if (rows.length === 0) oacs.replaceChildren(h('li', { class: 'muted' }, 'no OAC for these affordances'));
   };
 
@@ -73,7 +73,7 @@ export function affordancesWidget(ctx: Context): void {
   });
   ctx.client.on('field', (m) => {
     const f = ctx.state.field;
-    if (!f || (f.primitive === m.primitive && f.affordance === m.affordance)) ctx.view.setField(m);
+    if (f && f.primitive === m.primitive && f.affordance === m.affordance) ctx.view.setField(m);
     ctx.log(`field ${m.affordance} on #${m.primitive}: ${m.contacts} contacts`);
   });
   renderOacs();
