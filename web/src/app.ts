@@ -4,7 +4,7 @@
 // window.afford is a small hook for the end-to-end tests (web/tests/e2e.mjs).
 import { newState, type Context } from './context';
 import { byTestId } from './dom';
-import { PilotClient, socketUrl, type Vec3 } from './protocol';
+import { PilotClient, socketUrl, type SceneMsg, type Selection, type Vec3 } from './protocol';
 import { SceneView } from './scene';
 import { affordancesWidget } from './widgets/affordances';
 import { executionWidget } from './widgets/execution';
@@ -12,6 +12,16 @@ import { explainWidget } from './widgets/explain';
 import { pipelineWidget } from './widgets/pipeline';
 import { setupWidget } from './widgets/setup';
 import { statusWidgets } from './widgets/status';
+
+/** Fills what a server may leave out, so that the widgets can rely on lists. */
+function normalScene(s: SceneMsg): SceneMsg {
+  return { ...s, stages: s.stages ?? [],
+    primitives: (s.primitives ?? []).map((p) => ({ ...p, affordances: p.affordances ?? [] })) };
+}
+function normalSelection(s: Partial<Selection>): Selection {
+  return { type: 'selection', primitive: s.primitive ?? null, oac: s.oac ?? null, proposal: s.proposal ?? null,
+    poses: s.poses ?? [], proposed: s.proposed ?? [], undo: s.undo ?? 0 };
+}
 
 function main(): void {
   const client = new PilotClient(socketUrl(window.location));
@@ -35,10 +45,11 @@ function main(): void {
     state.control = s.control; state.running = s.running; state.base = s.base; state.hands = s.hands ?? [];
     view.setRobot(s.base ?? null, state.hands);
     ctx.changed('control');
-    if (s.selection) { state.selection = { type: 'selection', ...s.selection }; ctx.changed('selection'); }
+    if (s.selection) { state.selection = normalSelection(s.selection); ctx.changed('selection'); }
   });
   client.on('control', (c) => { state.control = c.pilot; ctx.changed('control'); });
-  client.on('scene', (s) => {
+  client.on('scene', (m) => {
+    const s = normalScene(m);
     state.scene = s;
     view.setPrimitives(s.primitives);
     // The field shown is of the previous scene: fetch it again (new evidence) or drop it.
@@ -47,7 +58,8 @@ function main(): void {
     else if (f) { state.field = null; view.setField(null); }
     ctx.changed('scene');
   });
-  client.on('selection', (s) => {
+  client.on('selection', (m) => {
+    const s = normalSelection(m);
     const changedPrimitive = s.primitive !== state.selection?.primitive;
     state.selection = s;
     view.highlight(s.primitive);

@@ -3,7 +3,7 @@
 // time of the frame that last passed it and its time in ms.
 import type { Context } from '../context';
 import { byTestId, fmt, h, numberInput, timeOfDay } from '../dom';
-import type { Crop, SceneMsg, Vec3 } from '../protocol';
+import type { Crop, Vec3 } from '../protocol';
 
 const CROP_MIN: Vec3 = [-1, -2, 0];
 const CROP_MAX: Vec3 = [3, 2, 2.5];
@@ -54,7 +54,9 @@ export function pipelineWidget(ctx: Context): void {
     const def = w.presets.indexOf('default');
     if (def >= 0) preset.selectedIndex = def;
   });
-  ctx.client.on('scene', (s: SceneMsg) => {
+  ctx.listen((what) => {
+    const s = ctx.state.scene;
+    if (what !== 'scene' || !s) return;
     stages.replaceChildren(...s.stages.map((st) => h('tr', { testid: `stage-${st.name}` },
       h('td', {}, st.name), h('td', {}, timeOfDay(st.captured)), h('td', { class: 'r' }, fmt(st.ms, 1)))));
     summary.textContent = `scene ${s.scene}: ${s.primitives.length} primitives, captured ${timeOfDay(s.captured)}`;
