@@ -4,7 +4,7 @@
 // window.afford is a small hook for the end-to-end tests (web/tests/e2e.mjs).
 import { newState, type Context } from './context';
 import { byTestId } from './dom';
-import { PilotClient, socketUrl, type SceneMsg, type Selection, type Vec3 } from './protocol';
+import { PilotClient, socketUrl, type SceneMsg, type Selection, type Vec3, type Welcome } from './protocol';
 import { SceneView } from './scene';
 import { affordancesWidget } from './widgets/affordances';
 import { executionWidget } from './widgets/execution';
@@ -23,6 +23,11 @@ function normalSelection(s: Partial<Selection>): Selection {
     poses: s.poses ?? [], proposed: s.proposed ?? [], undo: s.undo ?? 0 };
 }
 
+function normalWelcome(w: Welcome): Welcome {
+  const oacs = (w.oacs ?? []).map((o) => (typeof o === 'string' ? { name: o, kind: '', affordance: '' } : o));
+  return { ...w, oacs, affordances: w.affordances ?? [], presets: w.presets ?? [], views: w.views ?? [] };
+}
+
 function main(): void {
   const client = new PilotClient(socketUrl(window.location));
   const view = new SceneView(byTestId('widget-c'));
@@ -35,9 +40,11 @@ function main(): void {
   };
   const { state } = ctx;
 
-  client.on('welcome', (w) => {
+  client.on('welcome', (m) => {
+    const w = normalWelcome(m);
     state.welcome = w;
     byTestId('world').textContent = `${w.world} · ${w.robot} · ${w.protocol}`;
+    ctx.changed('welcome');
     ctx.changed('control');
     ctx.log(`welcome: client ${w.client} as ${w.role}`);
   });

@@ -25,7 +25,7 @@ export interface Context {
   /** A line in the event log (widget E). */
   log(line: string): void;
   /** Subscribers to local changes (the selection, the field, the hand). */
-  changed(what: 'selection' | 'field' | 'hand' | 'scene' | 'control'): void;
+  changed(what: 'welcome' | 'selection' | 'field' | 'hand' | 'scene' | 'control'): void;
   listen(fn: (what: string) => void): void;
 }
 

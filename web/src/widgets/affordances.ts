@@ -44,13 +44,15 @@ export function affordancesWidget(ctx: Context): void {
     const s = ctx.state, sel = s.selection;
     const p = s.scene?.primitives.find((x) => x.id === sel?.primitive);
     if (!p || !s.welcome) { oacs.replaceChildren(h('li', { class: 'muted' }, 'select a primitive')); return; }
+    // An OAC whose affordance the welcome did not name is listed last.
     const rows = s.welcome.oacs.map((o) => ({ o, a: p.affordances.find((a) => a.node === o.affordance) }))
-      .filter((r) => r.a !== undefined).sort((x, y) => y.a!.max_e - x.a!.max_e);
+      .filter((r) => r.a !== undefined || !r.o.affordance)
+      .sort((x, y) => (y.a?.max_e ?? -1) - (x.a?.max_e ?? -1));
     oacs.replaceChildren(...rows.map(({ o, a }) => h('li', {
       class: `oac${sel?.oac === o.name ? ' on' : ''}`, testid: `oac-${o.name}`,
       onclick: () => ctx.client.send({ type: 'command', command: { command: 'oac', name: o.name } }),
     }, h('span', {}, o.name), h('span', { class: 'muted' }, `${o.kind}, ${o.affordance}`),
-    h('span', { class: 'val', style: `color:${beliefCss(a!.max_e)}` }, fmt(a!.max_e)))));
+    h('span', { class: 'val', style: a ? `color:${beliefCss(a.max_e)}` : '' }, fmt(a?.max_e)))));
     if (rows.length === 0) oacs.replaceChildren(h('li', { class: 'muted' }, 'no OAC for these affordances'));
   };
 

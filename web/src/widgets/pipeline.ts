@@ -30,7 +30,7 @@ export function pipelineWidget(ctx: Context): void {
       : undefined;
     const src = source.value === 'file' ? 'file' : 'camera';
     ctx.client.send({ type: 'pipeline', source: src, view: view.value, file: src === 'file' ? file.value : undefined,
-      crop, preset: preset.value, continuous: continuous.checked });
+      crop, preset: preset.value || 'default', continuous: continuous.checked });
     ctx.log(`pipeline: ${src}${view.value ? ` ${view.value}` : ''}, preset ${preset.value || 'default'}` +
       `${crop ? ', cropped' : ''}${continuous.checked ? ', continuous' : ', one shot'}`);
     summary.textContent = 'running…';
@@ -47,7 +47,9 @@ export function pipelineWidget(ctx: Context): void {
     h('table', { class: 'grid' }, h('thead', {}, h('tr', {}, h('th', {}, 'stage'), h('th', {}, 'captured'),
       h('th', {}, 'ms'))), stages));
 
-  ctx.client.on('welcome', (w) => {
+  ctx.listen((what) => {
+    const w = ctx.state.welcome;
+    if (what !== 'welcome' || !w) return;
     view.replaceChildren(h('option', { value: '' }, 'all views, registered'),
       ...w.views.map((v) => h('option', { value: v }, v)));
     preset.replaceChildren(...w.presets.map((p) => h('option', { value: p }, p)));
