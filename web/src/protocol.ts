@@ -32,7 +32,9 @@ export interface StageTiming { name: string; ms: number; captured: string; }
 
 export interface Proposal { rank: number; poses: Pose[]; b: number; d: number; u: number; e: number; }
 export interface ChainNode {
-  node: string; depth: number; rule?: string; b: number; d: number; e?: number;
+  /** b, d, e are null where the node has no value at one pose (property
+   *  functions, pair nodes); threshold is a bound or a [lo, hi] range. */
+  node: string; depth: number; rule?: string; b: number | null; d: number | null; e?: number | null;
   threshold?: number | number[] | null; measured?: number | number[] | null; unit?: string;
 }
 
@@ -87,7 +89,8 @@ export type ServerMessage = Welcome | StateMsg | ControlMsg | SceneMsg | Selecti
 export type ServerType = ServerMessage['type'];
 export type MessageOf<T extends ServerType> = Extract<ServerMessage, { type: T }>;
 
-/** One pilot command as in afford.pilot-script/1 (docs/FORMATS.md), plus `pose`. */
+/** One pilot command as in afford.pilot-script/1 (docs/FORMATS.md); `pose`
+ *  carries the hand's absolute pose as `position` and `rotation` beside `hand`. */
 export type PilotCommand =
   | { command: 'perceive' }
   | { command: 'select'; primitive: number }
@@ -95,7 +98,7 @@ export type PilotCommand =
   | { command: 'oac'; name: string }
   | { command: 'proposal'; index: number }
   | { command: 'shift'; delta: Vec3; hand: number }
-  | { command: 'pose'; hand: number; pose: Pose }
+  | ({ command: 'pose'; hand: number } & Pose)
   | { command: 'base'; position?: Vec3; yaw?: number }
   | { command: 'execute'; parameters: Record<string, number>; force?: boolean };
 

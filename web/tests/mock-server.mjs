@@ -134,16 +134,17 @@ function proposalsFor(p, oac) {
 
 function explanation(node, distance) {
   const m = Math.max(0, 1 - distance / 0.08);
-  const row = (n, depth, rule, b, d, threshold = null, measured = null, unit = '') =>
-    ({ node: n, depth, rule, b, d, e: b + (1 - b - d) / 2, threshold, measured, unit });
+  const row = (n, depth, rule, b, d) => ({ node: n, depth, rule, b, d, e: b + (1 - b - d) / 2, threshold: null, measured: null, unit: '' });
+  // Property functions: no b, d at one pose; a threshold (bound or range) and the measured value.
+  const leaf = (n, depth, rule, threshold, measured, unit) => ({ node: n, depth, rule, b: null, d: null, e: null, threshold, measured, unit });
   return { type: 'explanation', node, chain: [
     row(node, 0, 'G-Prismatic & Movable', 0.7 * m, 0.05, null, null),
     row('G-Prismatic', 1, 'v_x^s > beta_B & v_y^a < beta_A', 0.8 * m, 0.04),
-    row('v_x^s > beta_B', 2, 'width across the palm', 0.9 * m, 0.02, 0.05, 0.06, 'm'),
-    row('v_y^a < beta_A', 2, 'extent along the palm', 0.85, 0.03, 0.12, 0.06, 'm'),
+    leaf('v_x^s', 2, 'v_x^s > 0.050000', 0.05, 0.06 + distance, 'm'),
+    leaf('v_y^a', 2, 'v_y^a < 0.120000', 0.12, 0.06, 'm'),
     row('Movable', 1, 'width < movable_max_extent & height < movable_max_extent', 0.88, 0.04),
-    row('width < movable_max_extent', 2, 'object width', 0.9, 0.02, 1.0, 0.8, 'm'),
-    row('height < movable_max_extent', 2, 'object height', 0.95, 0.01, 1.0, 0.06, 'm'),
+    leaf('width', 2, 'width < 1.000000', 1.0, 0.8, 'm'),
+    leaf('height', 2, 'height < 1.000000', 1.0, 0.06, 'm'),
   ] };
 }
 
@@ -206,7 +207,10 @@ export async function startMock({ root = defaultRoot(), port = 8080, quiet = fal
         const hand = c.hand ?? 0, poses = structuredClone(selection.poses);
         if (!poses[hand]) return fail(ws, id, `${c.command}: no hand ${hand}`);
         history.push(selection.poses);
-        if (c.command === 'pose') poses[hand] = c.pose;
+        if (c.command === 'pose') {
+          if (!Array.isArray(c.position) || !Array.isArray(c.rotation)) return fail(ws, id, 'command.pose: expected "position" and "rotation"');
+          poses[hand] = { position: c.position, rotation: c.rotation };
+        }
         else poses[hand].position = poses[hand].position.map((x, k) => x + c.delta[k]);
         selection = { ...selection, poses, undo: history.length };
         broadcast(selectionMessage()); log(`hand ${hand} ${c.command === 'pose' ? 'posed' : 'shifted'}`);

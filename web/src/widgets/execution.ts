@@ -69,7 +69,7 @@ export function executionWidget(ctx: Context): void {
     end: (hand, pose) => {
       evaluate.flush();
       ctx.client.send({ type: 'evaluate', hand, pose });
-      ctx.client.send({ type: 'command', command: { command: 'pose', hand, pose } });
+      ctx.client.send({ type: 'command', command: { command: 'pose', hand, ...pose } });
       ctx.client.send({ type: 'explain', hand, pose });
       ctx.log(`pose of hand ${hand} set to ${poseText(pose)}`);
     },

@@ -20,11 +20,11 @@ export function explainWidget(ctx: Context): void {
   ctx.client.on('explanation', (m) => {
     head.textContent = `${m.node}: ${m.chain.length} nodes, affordance → children → property functions`;
     body.replaceChildren(...m.chain.map((n) => {
-      const e = n.e ?? n.b + 0.5 * (1 - n.b - n.d);
+      const e = n.e ?? (n.b !== null && n.d !== null ? n.b + 0.5 * (1 - n.b - n.d) : null);
       return h('tr', { class: 'why-row', testid: `why-${n.node}` },
         h('td', { style: `padding-left:${0.3 + 1.1 * n.depth}em` }, n.node), h('td', { class: 'muted rule' }, n.rule ?? ''),
         h('td', { class: 'r' }, fmt(n.b)), h('td', { class: 'r' }, fmt(n.d)),
-        h('td', { class: 'r', style: `color:${beliefCss(e)}` }, fmt(e, 3)),
+        h('td', { class: 'r', style: e !== null ? `color:${beliefCss(e)}` : '' }, fmt(e, 3)),
         h('td', { class: 'r' }, values(n.threshold)),
         h('td', { class: 'r' }, `${values(n.measured)}${n.unit && n.measured != null ? ` ${n.unit}` : ''}`));
     }));
