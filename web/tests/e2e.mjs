@@ -7,8 +7,9 @@
 //   `remove`, drag the gizmo with the mouse and nudge it through the page's
 //   hook (the same events a drag fires), undo, nudge again, execute, wait for
 //   success, switch a cloud on, fetch the camera image, STOP; then open the
-//   page again over a link throttled to 1 Mbit/s (CDP) and time until the
-//   scene is drawn.
+//   page again over a link throttled to 1 Mbit/s (CDP; it throttles the
+//   WebSocket too) and time until the scene is drawn, a field after a click
+//   and the proposals of remove.
 // Screenshots of every widget and report.json go to $ARTEFACTS (default
 // <repo>/build/web-artefacts). Exits 0 when every check passed, 1 otherwise.
 //   PILOT_URL, ARTEFACTS, CHROMIUM (default /usr/bin/chromium),
@@ -29,6 +30,7 @@ const VIEWPORT = { width: 1600, height: 1080 };
 // USABLE_S there. Generous on purpose: the bundle alone (~620 KiB) needs ~5 s.
 const THROTTLE = { offline: false, latency: 40, downloadThroughput: 1e6 / 8, uploadThroughput: 1e6 / 8 };
 const USABLE_S = 40;
+const FIELD_S = 15; // a field (≈ 9 B per contact in base64) after the click, on the same link
 const WIDGETS = ['header', 'widget-a', 'widget-b', 'widget-c-panel', 'widget-d', 'widget-e', 'widget-why'];
 
 const results = [];
@@ -102,11 +104,14 @@ async function mainRun(browser, url) {
 
   // D: the Lift field, then the remove OAC and its proposals.
   const lift = tid(`affordance-${want}-Lift`);
+  let fieldS = null;
   if (check('the selected primitive affords Lift', await page.locator(lift).count() === 1)) {
+    const t = Date.now();
     await page.click(lift);
     await page.waitForFunction(() => window.afford.fieldPoints() > 0, null, { timeout: 20000 }).catch(() => {});
+    fieldS = (Date.now() - t) / 1000;
     check('the Lift field is drawn as points', await page.evaluate(() => window.afford.fieldPoints()) > 0,
-      `${await page.evaluate(() => window.afford.fieldPoints())} contacts`);
+      `${await page.evaluate(() => window.afford.fieldPoints())} contacts, ${fieldS.toFixed(1)} s after the click`);
   }
   await page.click(tid('oac-remove'), { timeout: 10000 });
   await page.waitForFunction(() => window.afford.state.selection?.oac === 'remove' && window.afford.state.selection.poses.length > 0,
@@ -202,7 +207,7 @@ async function mainRun(browser, url) {
   check('no page errors', errors.length === 0, errors.join('; '));
   const bytes = await page.evaluate(() => ({ in: window.afford.client.bytesIn, out: window.afford.client.bytesOut }));
   await page.close();
-  return { scene: scene.scene, primitives: scene.primitives.length, proposals, canvas, dragged, statuses, bytes };
+  return { scene: scene.scene, primitives: scene.primitives.length, field_s: fieldS, proposals, canvas, dragged, statuses, bytes };
 }
 
 /** The page over 1 Mbit/s: time until the latest scene is drawn, and the bytes received. */
@@ -224,12 +229,37 @@ async function throttledRun(browser, url) {
   const drawn = await page.evaluate(() => (window.afford?.state.scene?.primitives.length ?? 0) > 0);
   check(`1 Mbit/s: the scene is received and drawn within ${USABLE_S} s`, drawn && usable < USABLE_S,
     `page loaded in ${tLoaded.toFixed(1)} s, scene drawn at ${usable.toFixed(1)} s; ${bytes.http} B over HTTP, ${bytes.ws} B in ${bytes.frames} WebSocket frames`);
+  // Interaction over the same link: select, show a field, choose an OAC.
+  const interact = {};
+  const first = await page.evaluate(() => {
+    const ps = window.afford?.state.scene?.primitives ?? [];
+    const p = ps.find((x) => x.affordances.some((a) => a.node === 'Lift')) ?? ps.find((x) => x.affordances.length > 0);
+    return p ? { id: p.id, node: p.affordances.some((a) => a.node === 'Lift') ? 'Lift' : p.affordances[0].node } : null;
+  });
+  if (first) {
+    const ws0 = bytes.ws;
+    let t = Date.now();
+    await page.click(tid(`affordance-${first.id}-${first.node}`));
+    await page.waitForFunction(() => window.afford.fieldPoints() > 0, null, { timeout: 1000 * FIELD_S }).catch(() => {});
+    interact.field_s = (Date.now() - t) / 1000;
+    interact.field_bytes = bytes.ws - ws0;
+    check(`1 Mbit/s: selecting an affordance draws its field within ${FIELD_S} s`,
+      await page.evaluate(() => window.afford.fieldPoints() > 0),
+      `${first.node} on #${first.id}: ${interact.field_s.toFixed(1)} s, ${interact.field_bytes} B over the WebSocket`);
+    if (await page.locator(tid('oac-remove')).count()) {
+      t = Date.now();
+      await page.click(tid('oac-remove'));
+      await page.waitForSelector(`${tid('proposal-list')} tr`, { timeout: 1000 * FIELD_S }).catch(() => {});
+      interact.proposals_s = (Date.now() - t) / 1000;
+      console.log(`info - 1 Mbit/s: remove's proposals listed after ${interact.proposals_s.toFixed(1)} s`);
+    }
+  }
   const file = join(ARTEFACTS, 'throttled-view-canvas.png');
   await page.locator(tid('view-canvas')).screenshot({ path: file });
   const canvas = canvasStats(file);
   check('1 Mbit/s: the 3D canvas is not blank', canvas.colours >= 12, `${canvas.colours} distinct colours`);
   await context.close();
-  return { throttle: THROTTLE, loaded_s: tLoaded, usable_s: usable, bytes };
+  return { throttle: THROTTLE, loaded_s: tLoaded, usable_s: usable, bytes, interact };
 }
 
 async function main() {
