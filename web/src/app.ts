@@ -49,7 +49,10 @@ function main(): void {
     ctx.log(`welcome: client ${w.client} as ${w.role}`);
   });
   client.on('state', (s) => {
-    state.control = s.control; state.running = s.running; state.base = s.base; state.hands = s.hands ?? [];
+    // A `state` without the control (null) does not override a welcome as pilot; `control` messages do.
+    if (s.control != null || state.welcome?.role !== 'pilot') state.control = s.control ?? null;
+    else state.control = state.welcome.client;
+    state.running = s.running ?? null; state.base = s.base; state.hands = s.hands ?? [];
     view.setRobot(s.base ?? null, state.hands);
     ctx.changed('control');
     if (s.selection) { state.selection = normalSelection(s.selection); ctx.changed('selection'); }

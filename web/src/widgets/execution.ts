@@ -129,6 +129,9 @@ export function executionWidget(ctx: Context): void {
     }
   };
   ctx.listen((what) => {
+    if (what === 'control' && ctx.state.running && status.classList.contains('idle')) {
+      setStatus('progress', `in progress: ${ctx.state.running}`);
+    }
     if (what !== 'selection' && what !== 'hand') return;
     renderHands();
     const sel = ctx.state.selection, pose = sel?.poses[ctx.state.hand];

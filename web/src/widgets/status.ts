@@ -10,10 +10,10 @@ function kb(bytes: number): string {
 
 export function statusWidgets(ctx: Context): void {
   const stop = byTestId('stop') as HTMLButtonElement;
-  stop.addEventListener('click', () => {
-    ctx.client.send({ type: 'stop' });
-    ctx.log('STOP sent');
-  });
+  const sendStop = () => { ctx.client.send({ type: 'stop' }); ctx.log('STOP sent'); };
+  stop.addEventListener('click', sendStop);
+  // Escape anywhere on the page is the same emergency stop.
+  window.addEventListener('keydown', (e) => { if (e.key === 'Escape') sendStop(); });
 
   const role = h('span', { class: 'role', testid: 'role' }, 'connecting…');
   const take = h('button', { testid: 'take-control' }, 'Take control');
