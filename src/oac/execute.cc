@@ -79,6 +79,9 @@ struct Session::Impl {
   void Progress(const std::string& line) const {
     if (options.progress) options.progress(line);
   }
+  void Phase(const Oac& o, int index, int phases, std::string phase, double t) const {
+    if (options.phase) options.phase(PhaseProgress{o.name, index, phases, std::move(phase), t});
+  }
 };
 
 Session::Session() : impl_(std::make_unique<Impl>()) {}
@@ -240,10 +243,11 @@ Result<RunResult> Session::Impl::RunValidation(const Oac& o, std::size_t pi, con
     if (double* field = ActionLimit(limits, name)) *field = value;
   vs->SetLimits(limits);
   const RigidPose* X2 = r.poses.size() > 1 ? &r.poses[1] : nullptr;
+  Phase(o, 0, 1, "validate", 0);
   auto st = vs->ValidateAt(o.affordance, r.primitive_id, r.poses[0], X2, r.pose_indices[0], o.name);
   vs->SetLimits(vs->robot().actions);
   if (!st) return st.error();
-  r.outcome = std::string(sim::ToString(st->result.outcome));
+  r.outcome = st->result.stopped ? "stopped" : std::string(sim::ToString(st->result.outcome));
   r.reason = st->result.reason;
   r.measured = st->result.outcome == sim::Outcome::kConfirmed ? 1 : 0;
   r.touched = st->result.touched;
@@ -268,6 +272,8 @@ Result<RunResult> Session::Impl::RunExecution(const Oac& o, std::size_t pi, cons
   if (!o.Has(sim::PhaseType::kRotate)) pq.center = Center(f.primitive(pi));
   pq.base = world->RobotBase();
   pq.keep_effect = true;
+  const int n = static_cast<int>(pq.phases.size());
+  pq.on_phase = [&](int k, double t) { Phase(o, k, n, std::string(sim::ToString(pq.phases[static_cast<std::size_t>(k)].type)), t); };
   auto pr = programs->Run(pq);
   if (!pr) return pr.error();
   const sim::ProgramResult& p = *pr;
@@ -280,7 +286,7 @@ Result<RunResult> Session::Impl::RunExecution(const Oac& o, std::size_t pi, cons
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s = %.3f (need %s = %.3f)", o.success.quantity.c_str(), r.measured,
                 o.success.ToString().c_str(), min);
-  r.outcome = untried ? "inconclusive" : r.measured >= min ? "success" : "failed";
+  r.outcome = p.stopped ? "stopped" : untried ? "inconclusive" : r.measured >= min ? "success" : "failed";
   r.reason = p.reason.empty() ? std::string(buf) : p.reason + "; " + buf;
   r.touched = p.touched;
   r.moved = p.moved;
@@ -385,25 +391,9 @@ Result<std::vector<RigidPose>> ReadPoseFile(const std::string& path) {
   if (ps.empty() || ps.size() > 2) return Fail(path, ": poses: expected one or two poses, got ", ps.size());
   std::vector<RigidPose> out;
   for (std::size_t k = 0; k < ps.size(); ++k) {
-    const std::string at = path + ": poses[" + std::to_string(k) + "]";
-    const json& p = ps[k];
-    if (!p.is_object() || !p.contains("position") || !p.contains("rotation"))
-      return Fail(at, ": expected {\"position\": [x,y,z], \"rotation\": [w,x,y,z]}");
-    const json &t = p["position"], &q = p["rotation"];
-    if (!t.is_array() || t.size() != 3 || !q.is_array() || q.size() != 4)
-      return Fail(at, ": position needs 3 numbers and rotation 4 (w, x, y, z)");
-    double v[7];
-    for (int c = 0; c < 7; ++c) {
-      const json& x = c < 3 ? t[static_cast<std::size_t>(c)] : q[static_cast<std::size_t>(c - 3)];
-      if (!x.is_number() || !std::isfinite(x.get<double>())) return Fail(at, ": expected finite numbers");
-      v[c] = x.get<double>();
-    }
-    Eigen::Quaterniond qq(v[3], v[4], v[5], v[6]);
-    if (std::fabs(qq.norm() - 1) > 1e-3) return Fail(at, ".rotation: expected a unit quaternion, |q| = ", qq.norm());
-    RigidPose X;
-    X.t = {v[0], v[1], v[2]};
-    X.R = qq.normalized().toRotationMatrix();
-    out.push_back(X);
+    auto X = sim::PoseFromJson(ps[k], path + ": poses[" + std::to_string(k) + "]");
+    if (!X) return X.error();
+    out.push_back(*X);
   }
   return out;
 }

@@ -41,7 +41,10 @@ class Program {
  public:
   Program(World* w, Hands* h, const hierarchy::ActionLimits& l, const ActionOptions& o, ActionResult* r)
       : w_(w), h_(h), lim_(l), opt_(o), r_(r), m_(w, h, l, o, o.max_time) {
-    m_.on_abort = [this](const std::string& why) { Decide(Outcome::kInconclusive, why); };
+    m_.on_abort = [this](const std::string& why) {
+      r_->stopped = m_.stopped();
+      Decide(Outcome::kInconclusive, why);
+    };
   }
 
   void Run(const ActionRequest& q);
@@ -386,6 +389,7 @@ std::string ActionResult::ToJson() const {
   j["action"] = std::string(sim::ToString(type));
   j["outcome"] = std::string(sim::ToString(outcome));
   j["reason"] = reason;
+  if (stopped) j["stopped"] = true;
   j["target"] = target;
   j["touched"] = touched;
   j["moved"] = moved;

@@ -51,6 +51,10 @@ bool Motion::Step() {
     if (!std::isfinite(d->qacc[k])) return Abort("simulation unstable (non-finite acceleration)");
   if (d->warning[mjWARN_BADQACC].number > 0) return Abort("simulation unstable (bad acceleration)");
   if (d->time - t0_ > max_time_) return Abort("timed out");
+  if (opt_.stop && opt_.stop->load(std::memory_order_relaxed)) {
+    stopped_ = true;
+    return Abort("stopped");
+  }
   // Wrist force low-passed (time constant force_filter), as a sensor's filter.
   const double alpha = dt_ / (opt_.force_filter + dt_);
   for (int i = 0; i < h_->count(); ++i) {

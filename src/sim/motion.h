@@ -57,6 +57,7 @@ class Motion {
   // forces, max force); false: unstable or out of time (aborted()).
   bool Step();
   bool aborted() const { return aborted_; }
+  bool stopped() const { return stopped_; }  // aborted by ActionOptions::stop
   double max_force() const { return max_force_; }
   double elapsed() const;  // simulated seconds since construction
   // Filtered wrist force of the world on hand i (W).
@@ -112,7 +113,7 @@ class Motion {
   const hierarchy::ActionLimits& lim_;
   const ActionOptions& opt_;
   double dt_, t0_, max_time_;
-  bool aborted_ = false;
+  bool aborted_ = false, stopped_ = false;
   int steps_ = 0;
   double max_force_ = 0;
   std::vector<HandContact> cs_;

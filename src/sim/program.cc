@@ -142,6 +142,7 @@ class Interpreter {
         n_(static_cast<int>(q.poses.size())), grasping_(2, false), retreated_(2, false) {
     m_.on_abort = [this](const std::string& why) {
       r_->unstable = true;
+      r_->stopped = m_.stopped();
       note_ = why;
     };
   }
@@ -468,6 +469,7 @@ void Interpreter::Run() {
   for (std::size_t k = 0; k < q_.phases.size(); ++k) {
     const Phase& p = q_.phases[k];
     const double t0 = m_.elapsed();
+    if (q_.on_phase) q_.on_phase(static_cast<int>(k), t0);
     note_.clear();
     const bool ok = RunPhase(p, HandsOf(p, n_, retreated_));
     if (p.type != PhaseType::kRetreat && !m_.aborted()) r_->contact = Touching();
@@ -548,6 +550,7 @@ std::string ProgramResult::ToJson() const {
   j["reason"] = reason;
   j["unstable"] = unstable;
   j["blocked"] = blocked;
+  if (stopped) j["stopped"] = true;
   j["target"] = target;
   j["touched"] = touched;
   j["moved"] = moved;

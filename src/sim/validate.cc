@@ -2,6 +2,7 @@
 #include "afford/sim/validate.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -22,6 +23,32 @@ fusion::Pose ObservationPose(const RigidPose& X) {
 nlohmann::json PoseToJson(const RigidPose& X) {
   const Eigen::Quaterniond q(X.R);
   return {{"position", {X.t.x(), X.t.y(), X.t.z()}}, {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+namespace {
+bool Numbers(const nlohmann::json& j, std::size_t n, double* out) {
+  if (!j.is_array() || j.size() != n) return false;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!j[k].is_number() || !std::isfinite(j[k].get<double>())) return false;
+    out[k] = j[k].get<double>();
+  }
+  return true;
+}
+}  // namespace
+
+Result<RigidPose> PoseFromJson(const nlohmann::json& j, const std::string& at) {
+  if (!j.is_object()) return Fail(at, ": expected {\"position\": [x,y,z], \"rotation\": [w,x,y,z]}");
+  double t[3], q[4];
+  if (!Numbers(j.value("position", nlohmann::json()), 3, t)) return Fail(at, ".position: expected 3 numbers (m)");
+  if (!Numbers(j.value("rotation", nlohmann::json()), 4, q))
+    return Fail(at, ".rotation: expected 4 numbers [w, x, y, z]");
+  const Eigen::Quaterniond qq(q[0], q[1], q[2], q[3]);
+  if (std::fabs(qq.norm() - 1) > 1e-3)
+    return Fail(at, ".rotation: expected a unit quaternion [w, x, y, z], |q| = ", qq.norm());
+  RigidPose X;
+  X.t = {t[0], t[1], t[2]};
+  X.R = qq.normalized().toRotationMatrix();
+  return X;
 }
 
 Result<std::string> ResolveWorld(const std::string& w) {

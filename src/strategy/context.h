@@ -2,6 +2,7 @@
 // src/strategy; strategy.h is the public interface).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -49,9 +50,16 @@ inline constexpr double kTie = 0.02;    // E: proposals this close to the best a
 class Context {
  public:
   // Loads everything a run needs (world with two hands, robot, hierarchy,
-  // OAC library) and opens OUT/memory.db; writes nothing before that.
+  // OAC library) and opens a fresh OUT/memory.db (or, `db` given, that
+  // memory as it is); writes nothing before that.
   static Result<std::unique_ptr<Context>> Open(const RunOptions& o, const std::string& world_path,
-                                               const std::string& robot);
+                                               const std::string& robot, const std::string& db = "");
+  // The emergency stop and per-phase progress of the OAC sessions opened
+  // by later Perceive() calls (oac::SessionOptions); both may be null.
+  void SetHooks(const std::atomic<bool>* stop, std::function<void(const oac::PhaseProgress&)> phase) {
+    stop_ = stop;
+    phase_ = std::move(phase);
+  }
 
   // Perceives from the current base into a new memory scene, adds the
   // carried observations (re-targeted, without their action link) and opens
@@ -117,6 +125,8 @@ class Context {
   sim::RigidPose start_, base_;
   Report report_;
   Clock::time_point t0_ = Clock::now();
+  const std::atomic<bool>* stop_ = nullptr;
+  std::function<void(const oac::PhaseProgress&)> phase_;
 };
 
 // Best E of an affordance node over the poses of primitive index i of a fused

@@ -4,10 +4,15 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "afford/core/data_dir.h"
 #include "afford/geometry/properties.h"
 #include "afford/io/primitives_json.h"
+#include "afford/sim/camera.h"
+#include "afford/sim/hands.h"
+#include "afford/sim/validate.h"
 #include "context.h"
 
 namespace afford::strategy {
@@ -18,8 +23,8 @@ using Type = PilotCommand::Type;
 
 const std::pair<const char*, Type> kTypes[] = {{"perceive", Type::kPerceive}, {"select", Type::kSelect},
                                                {"oac", Type::kOac},           {"proposal", Type::kProposal},
-                                               {"shift", Type::kShift},       {"base", Type::kBase},
-                                               {"execute", Type::kExecute}};
+                                               {"shift", Type::kShift},       {"pose", Type::kPose},
+                                               {"base", Type::kBase},         {"execute", Type::kExecute}};
 
 Result<Eigen::Vector3d> Vec(const json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) return Fail(where, ": expected [x, y, z]");
@@ -31,7 +36,9 @@ Result<Eigen::Vector3d> Vec(const json& j, const std::string& where) {
   return v;
 }
 
-Result<PilotCommand> ParseCommand(const json& j, const std::string& at) {
+}  // namespace
+
+Result<PilotCommand> ParsePilotCommand(const json& j, const std::string& at) {
   if (!j.is_object() || !j.contains("command") || !j["command"].is_string())
     return Fail(at, ": expected an object with a \"command\" string");
   const std::string name = j["command"].get<std::string>();
@@ -40,7 +47,7 @@ Result<PilotCommand> ParseCommand(const json& j, const std::string& at) {
   for (const auto& [n, t] : kTypes)
     if (name == n) c.type = t, known = true;
   if (!known)
-    return Fail(at, ".command: '", name, "' is not a pilot command (perceive, select, oac, proposal, shift, base, execute)");
+    return Fail(at, ".command: '", name, "' is not a pilot command (perceive, select, oac, proposal, shift, pose, base, execute)");
   auto integer = [&](const char* key, int* out, int min) -> Status {
     if (!j.contains(key)) return {};
     if (!j[key].is_number_integer() || j[key].get<long long>() < min) return Fail(at, ".", key, ": expected an integer >= ", min);
@@ -73,6 +80,16 @@ Result<PilotCommand> ParseCommand(const json& j, const std::string& at) {
       c.delta = *v;
       break;
     }
+    case Type::kPose: {
+      if (auto s = integer("hand", &c.hand, 0); !s) return s.error();
+      if (c.hand > 1) return Fail(at, ".hand: expected 0 or 1");
+      auto X = sim::PoseFromJson(j, at);
+      if (!X) return X.error();
+      const Eigen::Quaterniond q(X->R);
+      c.point = X->t;
+      c.rotation = {q.w(), q.x(), q.y(), q.z()};
+      break;
+    }
     case Type::kBase:
       if (j.contains("position")) {
         auto v = Vec(j["position"], at + ".position");
@@ -99,8 +116,6 @@ Result<PilotCommand> ParseCommand(const json& j, const std::string& at) {
   return c;
 }
 
-}  // namespace
-
 namespace internal {
 
 // How far a click is from a primitive: from its solid (a plane's slab is
@@ -125,105 +140,239 @@ Result<std::vector<PilotCommand>> ParsePilotScript(std::string_view text, std::s
   if (!j.is_array()) return Fail(src, ": commands: expected a list of pilot commands");
   std::vector<PilotCommand> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
-    auto c = ParseCommand(j[i], src + ": commands[" + std::to_string(i) + "]");
+    auto c = ParsePilotCommand(j[i], src + ": commands[" + std::to_string(i) + "]");
     if (!c) return c.error();
     out.push_back(std::move(*c));
   }
   return out;
 }
 
+
+// ---------------------------------------------------------------------------
+// PilotSession
+
+namespace {
+
+PilotResult Refused(std::string why) {
+  PilotResult r;
+  r.refused = std::move(why);
+  return r;
+}
+
+bool SamePoses(const std::vector<sim::RigidPose>& a, const std::vector<sim::RigidPose>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t h = 0; h < a.size(); ++h)
+    if ((a[h].t - b[h].t).norm() > 0 || (a[h].R - b[h].R).norm() > 0) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string DefaultRobot(const std::string& world) { return world == "walkman" ? "walkman" : "armar3"; }
+
+PilotSession::PilotSession(internal::Context& c, std::function<void(const oac::PhaseProgress&)> phase) : c_(&c) {
+  c_->SetHooks(&stop_, std::move(phase));
+}
+
+PilotSession::~PilotSession() = default;
+
+Result<std::unique_ptr<PilotSession>> PilotSession::Open(const PilotOptions& o) {
+  if (o.out.empty()) return Fail("out: an output folder is required");
+  RunOptions ro;
+  ro.scenario = "pilot";
+  ro.world = o.world;
+  ro.robot = o.robot.empty() ? DefaultRobot(o.world) : o.robot;
+  ro.seed = o.seed;
+  ro.out = o.out;
+  ro.threads = o.threads;
+  ro.oacs = o.oacs;
+  ro.print = o.print;
+  auto path = sim::ResolveWorldPath(o.world, DataDir());
+  if (!path) return path.error();
+  auto c = internal::Context::Open(ro, *path, ro.robot, o.db);
+  if (!c) return c.error();
+  std::unique_ptr<PilotSession> s(new PilotSession(**c, o.phase));
+  s->owned_ = std::move(*c);
+  if (auto p = s->Perceive(); !p) return p.error();
+  return s;
+}
+
+Result<PilotResult> PilotSession::Perceive(const std::string& view) {
+  if (auto s = c_->Perceive({}, view); !s) return s.error();
+  chosen_ = false, selected_ = 0, oac_.clear(), poses_.clear(), undo_.clear();
+  PilotResult r;
+  r.perceived = r.selection = true;
+  r.line = "perceived scene " + std::to_string(c_->scene().scene_id);
+  return r;
+}
+
+PilotResult PilotSession::Select(const PilotCommand& k) {
+  int best_id = 0;
+  double best = 1e9;
+  for (const auto& p : c_->scene().primitives) {
+    const double d = k.point ? internal::ClickDistance(p, *k.point) : (p.id == k.primitive ? 0 : 1e9);
+    if (d < best) best = d, best_id = p.id;
+  }
+  if (!best_id) return Refused("no primitive " + std::to_string(k.primitive) + " in the latest scene");
+  if (best_id != selected_) chosen_ = false, oac_.clear(), poses_.clear(), undo_.clear();
+  selected_ = best_id;
+  PilotResult r;
+  r.selection = true;
+  r.line = "pilot: select " + internal::Describe(*c_->Primitive(selected_));
+  c_->Say(r.line);
+  return r;
+}
+
+Result<PilotResult> PilotSession::Choose(const PilotCommand& k) {
+  if (!selected_) return Refused("select a primitive first");
+  const std::string oac = k.type == PilotCommand::Type::kOac ? k.name : oac_;
+  if (oac.empty()) return Refused("choose an OAC first");
+  std::string why;
+  auto ch = c_->Choose(oac, selected_, &why);
+  if (!ch) return ch.error();
+  if (!*ch)
+    return Refused(oac + " has no reachable proposal on primitive " + std::to_string(selected_) + ": " + why);
+  if (k.type == PilotCommand::Type::kProposal) {
+    auto groups = c_->Propose({oac}, selected_);
+    if (!groups) return groups.error();
+    const auto& props = groups->front().proposals;
+    if (k.index >= static_cast<int>(props.size()))
+      return Refused("proposal " + std::to_string(k.index) + " of " + oac + " does not exist (0.." +
+                     std::to_string(props.size() - 1) + ")");
+    (*ch)->proposal = props[static_cast<std::size_t>(k.index)];
+  }
+  chosen_ = true;
+  oac_ = oac;
+  proposal_ = (*ch)->proposal;
+  why_ = "pilot: " + (*ch)->why;
+  poses_ = proposal_.X;
+  undo_.clear();
+  PilotResult r;
+  r.selection = true;
+  r.line = "pilot: " + oac + " proposal " + std::to_string(proposal_.rank) + " on primitive " + std::to_string(selected_);
+  c_->Say(r.line);
+  return r;
+}
+
+PilotResult PilotSession::Adjust(const PilotCommand& k) {
+  if (!chosen_) return Refused("choose an OAC first");
+  if (k.hand >= static_cast<int>(poses_.size())) return Refused("the OAC has no hand " + std::to_string(k.hand));
+  undo_.push_back(poses_);
+  sim::RigidPose& X = poses_[static_cast<std::size_t>(k.hand)];
+  if (k.type == PilotCommand::Type::kShift) {
+    X.t += k.delta;
+  } else {
+    X.t = *k.point;
+    X.R = Eigen::Quaterniond(k.rotation[0], k.rotation[1], k.rotation[2], k.rotation[3]).normalized().toRotationMatrix();
+  }
+  const std::string what = k.type == PilotCommand::Type::kShift ? "shifted" : "set";
+  why_ += "; pilot " + what + " hand " + std::to_string(k.hand);
+  PilotResult r;
+  r.selection = true;
+  r.line = "pilot: " + what + " hand " + std::to_string(k.hand);
+  return r;
+}
+
+PilotResult PilotSession::Undo() {
+  if (undo_.empty()) return Refused("nothing to undo");
+  poses_ = std::move(undo_.back());
+  undo_.pop_back();
+  PilotResult r;
+  r.selection = true;
+  r.line = "pilot: undo (" + std::to_string(undo_.size()) + " left)";
+  return r;
+}
+
+PilotResult PilotSession::Base(const PilotCommand& k) {
+  sim::RigidPose b = c_->base();
+  if (k.point) {
+    b.t = *k.point;
+    b.R = Eigen::AngleAxisd(k.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  } else if (selected_) {
+    b = PlaceBase(c_->Primitive(selected_)->box.center, c_->robot().reach, c_->base());
+  }
+  c_->SetBase(b);
+  PilotResult r;
+  char buf[120];
+  std::snprintf(buf, sizeof buf, "pilot: base at (%.2f, %.2f)", b.t.x(), b.t.y());
+  r.line = buf;
+  return r;
+}
+
+Result<PilotResult> PilotSession::Execute(const PilotCommand& k) {
+  if (!chosen_) return Refused("choose an OAC first");
+  const internal::Choice choice{oac_, selected_, proposal_, why_};
+  const bool adjusted = !SamePoses(poses_, proposal_.X);
+  stop_.store(false);
+  running_.store(true);
+  auto st = c_->Execute(choice, k.parameters, adjusted ? poses_ : std::vector<sim::RigidPose>{}, k.force);
+  running_.store(false);
+  if (!st) return Refused(st.message());
+  ++executed_;
+  succeeded_ += st->outcome == "success" || st->outcome == "confirmed";
+  PilotResult r;
+  r.line = st->oac + " on primitive " + std::to_string(st->primitive) + ": " + st->outcome;
+  r.step = *st;
+  return r;
+}
+
+Result<PilotResult> PilotSession::Apply(const PilotCommand& k) {
+  using T = PilotCommand::Type;
+  switch (k.type) {
+    case T::kPerceive: return Perceive();
+    case T::kSelect: return Select(k);
+    case T::kOac:
+    case T::kProposal: return Choose(k);
+    case T::kShift:
+    case T::kPose: return Adjust(k);
+    case T::kBase: return Base(k);
+    case T::kExecute: return Execute(k);
+  }
+  return Refused("unknown command");
+}
+
+Result<std::vector<oac::ProposalGroup>> PilotSession::Proposals(const std::string& oac, int top_k) {
+  if (!selected_) return std::vector<oac::ProposalGroup>{};
+  return c_->Propose({oac}, selected_, true, top_k);
+}
+
+Status PilotSession::Finish(bool success, const std::string& summary) { return c_->Finish(success, summary); }
+const PerceivedScene& PilotSession::scene() const { return c_->scene(); }
+const fusion::FusedScene& PilotSession::fused() const { return c_->fused(); }
+const geometry::Primitive* PilotSession::primitive(int id) const { return c_->Primitive(id); }
+sim::RigidPose PilotSession::base() const { return c_->base(); }
+sim::World& PilotSession::world() { return c_->world(); }
+memory::Memory& PilotSession::memory() { return c_->memory(); }
+const oac::Library& PilotSession::library() const { return c_->library(); }
+const hierarchy::Embodiment& PilotSession::robot() const { return c_->robot(); }
+const Report& PilotSession::report() const { return c_->report(); }
+
+std::vector<sim::RigidPose> PilotSession::hands() {
+  std::vector<sim::RigidPose> out;
+  auto h = sim::Hands::Attach(&c_->world(), c_->robot());
+  for (int i = 0; h && i < h->count(); ++i) out.push_back(h->Pose(i));
+  return out;
+}
+
 namespace internal {
 
+// The script runner: one PilotSession, one command at a time; a command
+// that does not apply ends the run (success false, the report says why).
 Status Pilot(Context& c, const std::string& path) {
   auto text = io::ReadTextFile(path);
   if (!text) return text.error();
   auto cmds = ParsePilotScript(*text, path);
   if (!cmds) return cmds.error();
-  if (auto s = c.Perceive(); !s) return s;
-  int selected = 0, executed = 0, succeeded = 0;
-  std::optional<Choice> choice;
-  std::vector<sim::RigidPose> poses;  // shifted poses of the choice
-  auto fail = [&](std::size_t i, const std::string& why) {
-    return c.Finish(false, "pilot command " + std::to_string(i) + ": " + why);
-  };
+  PilotSession s(c);
+  if (auto p = s.Perceive(); !p) return p.error();
   for (std::size_t i = 0; i < cmds->size(); ++i) {
-    const PilotCommand& k = (*cmds)[i];
-    switch (k.type) {
-      case Type::kPerceive:
-        if (auto s = c.Perceive(); !s) return s;
-        choice.reset(), selected = 0;
-        break;
-      case Type::kSelect: {
-        selected = 0;
-        double best = 1e9;
-        for (const auto& p : c.scene().primitives) {
-          const double d = k.point ? ClickDistance(p, *k.point) : (p.id == k.primitive ? 0 : 1e9);
-          if (d < best) best = d, selected = p.id;
-        }
-        if (!selected) return fail(i, "no primitive " + std::to_string(k.primitive) + " in the latest scene");
-        c.Say("pilot: select " + Describe(*c.Primitive(selected)));
-        break;
-      }
-      case Type::kOac:
-      case Type::kProposal: {
-        if (!selected) return fail(i, "select a primitive first");
-        const std::string oac = k.type == Type::kOac ? k.name : choice ? choice->oac : "";
-        if (oac.empty()) return fail(i, "choose an OAC first");
-        std::string why;
-        auto ch = c.Choose(oac, selected, &why);
-        if (!ch) return ch.error();
-        if (!*ch) return fail(i, oac + " has no reachable proposal on primitive " + std::to_string(selected) + ": " + why);
-        if (k.type == Type::kProposal) {
-          auto groups = c.Propose({oac}, selected);
-          if (!groups) return groups.error();
-          const auto& props = groups->front().proposals;
-          if (k.index >= static_cast<int>(props.size()))
-            return fail(i, "proposal " + std::to_string(k.index) + " of " + oac + " does not exist (0.." +
-                               std::to_string(props.size() - 1) + ")");
-          (*ch)->proposal = props[static_cast<std::size_t>(k.index)];
-        }
-        (*ch)->why = "pilot: " + (*ch)->why;
-        choice = **ch;
-        poses = choice->proposal.X;
-        c.Say("pilot: " + oac + " proposal " + std::to_string(choice->proposal.rank) + " on primitive " +
-              std::to_string(selected));
-        break;
-      }
-      case Type::kShift:
-        if (!choice) return fail(i, "choose an OAC first");
-        if (k.hand >= static_cast<int>(poses.size())) return fail(i, "the OAC has no hand " + std::to_string(k.hand));
-        poses[static_cast<std::size_t>(k.hand)].t += k.delta;
-        choice->why += "; pilot shifted hand " + std::to_string(k.hand);
-        break;
-      case Type::kBase: {
-        sim::RigidPose b = c.base();
-        if (k.point) {
-          b.t = *k.point;
-          b.R = Eigen::AngleAxisd(k.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        } else if (selected) {
-          b = PlaceBase(c.Primitive(selected)->box.center, c.robot().reach, c.base());
-        }
-        c.SetBase(b);
-        break;
-      }
-      case Type::kExecute: {
-        if (!choice) return fail(i, "choose an OAC first");
-        const bool shifted = poses.size() == choice->proposal.X.size() &&
-                             [&] {
-                               for (std::size_t h = 0; h < poses.size(); ++h)
-                                 if ((poses[h].t - choice->proposal.X[h].t).norm() > 0) return true;
-                               return false;
-                             }();
-        auto st = c.Execute(*choice, k.parameters, shifted ? poses : std::vector<sim::RigidPose>{}, k.force);
-        if (!st) return fail(i, st.message());
-        ++executed;
-        succeeded += st->outcome == "success" || st->outcome == "confirmed";
-        break;
-      }
-    }
+    auto r = s.Apply((*cmds)[i]);
+    if (!r) return r.error();
+    if (!r->refused.empty()) return c.Finish(false, "pilot command " + std::to_string(i) + ": " + r->refused);
   }
-  return c.Finish(executed > 0 && succeeded == executed,
-                  std::to_string(succeeded) + " of " + std::to_string(executed) + " pilot executions succeeded");
+  return c.Finish(s.executed() > 0 && s.succeeded() == s.executed(),
+                  std::to_string(s.succeeded()) + " of " + std::to_string(s.executed()) +
+                      " pilot executions succeeded");
 }
 
 }  // namespace internal

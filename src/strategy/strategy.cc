@@ -32,7 +32,7 @@ std::string Describe(const geometry::Primitive& p) {
 }
 
 Result<std::unique_ptr<Context>> Context::Open(const RunOptions& o, const std::string& world_path,
-                                               const std::string& robot) {
+                                               const std::string& robot, const std::string& db_path) {
   std::unique_ptr<Context> c(new Context);
   c->o_ = o;
   c->world_path_ = world_path;
@@ -55,8 +55,9 @@ Result<std::unique_ptr<Context>> Context::Open(const RunOptions& o, const std::s
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) return Fail(o.out, ": cannot create the output folder (", ec.message(), ")");
-  const std::string db = o.out + "/memory.db";
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db + suffix, ec);
+  const std::string db = db_path.empty() ? o.out + "/memory.db" : db_path;
+  if (db_path.empty())
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db + suffix, ec);
   auto mem = memory::Memory::Open(db);
   if (!mem) return mem.error();
   c->memory_ = std::make_unique<memory::Memory>(std::move(*mem));
@@ -105,6 +106,8 @@ Status Context::Perceive(const std::vector<Carried>& carry, const std::string& v
   session_.reset();
   const auto t0 = Clock::now();  // the session evaluates the hierarchy on the scene: detection
   oac::SessionOptions so;
+  so.validation.action.stop = stop_;
+  so.phase = phase_;
   auto s = oac::Session::Open(memory_.get(), scene_.scene_id, world_.get(), world_path_, library_.get(), so);
   if (!s) return s.error();
   session_ = std::make_unique<oac::Session>(std::move(*s));
@@ -328,7 +331,7 @@ Result<Report> Run(const RunOptions& o) {
     if (auto cmds = ParsePilotScript(*text, o.pilot); !cmds) return cmds.error();
   }
   // Defaults: the bundled world of the scenario's name; WALK-MAN for walkman, else ARMAR-III.
-  const std::string robot = !o.robot.empty() ? o.robot : o.scenario == "walkman" ? "walkman" : "armar3";
+  const std::string robot = !o.robot.empty() ? o.robot : DefaultRobot(o.scenario);
   auto path = sim::ResolveWorldPath(o.world.empty() ? o.scenario : o.world, DataDir());
   if (!path) return path.error();
   auto c = internal::Context::Open(o, *path, robot);

@@ -20,7 +20,8 @@
 //      refuted / failed → (0, 1), η_validation; then refreshes the belief.
 // Outcomes: validation OACs confirmed / refuted / inconclusive; execution
 // OACs success / failed / inconclusive (the approach blocked before any
-// contact, the simulation unstable: nothing was tried, no evidence).
+// contact, the simulation unstable: nothing was tried, no evidence); either
+// kind "stopped" (SessionOptions: emergency stop; no evidence).
 #pragma once
 
 #include <cstdint>
@@ -52,7 +53,7 @@ struct RunResult {
   Kind kind = Kind::kExecution;
   int primitive_id = 0;
   std::string affordance;                   // the OAC's affordance
-  std::string outcome;                      // confirmed, refuted, success, failed, inconclusive
+  std::string outcome;                      // confirmed, refuted, success, failed, inconclusive, stopped
   std::string reason;                       // one line
   std::vector<sim::RigidPose> poses;
   std::vector<std::size_t> pose_indices;    // samples the poses were evaluated at
@@ -76,11 +77,23 @@ struct OacStats {
 // Over one scene (scene_id > 0) or every scene (0). Sorted by (oac, primitive).
 Result<std::vector<OacStats>> Statistics(const memory::Memory& memory, std::int64_t scene_id = 0);
 
+// A running OAC entered a phase (a validation OAC: its one action, index 0 of 1).
+struct PhaseProgress {
+  std::string oac;
+  int index = 0, phases = 0;                // phase index of the program, phase count
+  std::string phase;                        // "approach", ...; a validation OAC: "validate"
+  double t = 0;                             // simulated s since the OAC began
+};
+
 struct SessionOptions {
-  sim::ValidationOptions validation;        // η, action options
+  // η, action options; validation.action.stop is the emergency stop: a
+  // running OAC ends within one physics step with outcome "stopped" (an
+  // action row, no evidence).
+  sim::ValidationOptions validation;
   ProposalOptions proposals;
   // Called with one progress line per phase/step ("approach", ...); may be empty.
   std::function<void(const std::string&)> progress;
+  std::function<void(const PhaseProgress&)> phase;  // as each phase begins; may be empty
 };
 
 class Session {

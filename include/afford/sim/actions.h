@@ -49,6 +49,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -105,6 +106,7 @@ struct ActionResult {
   double sim_time = 0;                // simulated seconds
   int steps = 0;
   double wall_ms = 0;
+  bool stopped = false;               // ended by ActionOptions::stop
   // The provenance as one JSON object (stored with the action in the memory).
   std::string ToJson() const;
 };
@@ -120,6 +122,10 @@ struct ActionOptions {
   double settle_time = 0.05;    // s of holding after a motion
   double max_time = 5.0;        // s of simulated time per action
   HandOptions hands;
+  // Emergency stop (borrowed, may be null): checked after every physics
+  // step; once true the action or program ends at once, inconclusive, with
+  // ActionResult::stopped / ProgramResult::stopped set ("stopped").
+  const std::atomic<bool>* stop = nullptr;
   Status Validate() const;      // every value positive, hands valid
 };
 

@@ -59,6 +59,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -102,6 +103,9 @@ struct ProgramRequest {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // rotate: a point on the axis; aside: the target centre
   RigidPose base;                  // robot base X_WB (forward, aside)
   bool keep_effect = true;         // leave the world as the program left it
+  // Called as phase `index` begins, with the simulated seconds since the
+  // program started (progress of a pilot's execution); may be empty.
+  std::function<void(int index, double t)> on_phase;
 };
 
 // One executed phase.
@@ -117,6 +121,7 @@ struct ProgramResult {
   int failed_phase = -1;           // index of the phase that failed, −1 none
   std::string reason;              // one line ("" when completed)
   bool unstable = false;           // the simulation went unstable / timed out (inconclusive)
+  bool stopped = false;            // ended by ActionOptions::stop (with unstable: nothing concluded)
   bool blocked = false;            // an approach was blocked before its pose (nothing tried there)
   std::string target;              // body met along z at the first pose, else the body hand 0's approach touched ("" none)
   int target_body = -1;

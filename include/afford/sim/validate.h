@@ -42,6 +42,10 @@ Result<std::string> ResolveWorld(const std::string& path_or_name);
 fusion::Pose ObservationPose(const RigidPose& X);
 // A pose as JSON (provenance, reports): {"position": [x, y, z], "rotation": [w, x, y, z]}.
 nlohmann::json PoseToJson(const RigidPose& X);
+// The inverse, from an object with those two fields (others ignored): finite
+// numbers, |q| = 1 within 1e-3 (normalised). Errors name `at` and the field:
+// "p.json: poses[0].rotation: expected a unit quaternion [w, x, y, z], |q| = 2".
+Result<RigidPose> PoseFromJson(const nlohmann::json& j, const std::string& at);
 
 struct ValidationOptions {
   float eta = fusion::kEtaValidation;  // certainty of each validation observation

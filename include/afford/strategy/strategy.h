@@ -58,6 +58,10 @@ struct RunOptions {
 // success false and why.
 Result<Report> Run(const RunOptions& options);
 
+// The robot of a world when none is named: WALK-MAN in the walkman world,
+// else ARMAR-III (strategy::Run with scenario names, PilotSession).
+std::string DefaultRobot(const std::string& world);
+
 // Base placement (SPEC §11: the base may be set anywhere on the floor
 // between actions). Rule: face the target point c horizontally from where the
 // robot stands (the base's x axis towards c), and stand at the horizontal
