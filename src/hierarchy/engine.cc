@@ -304,6 +304,8 @@ struct Compiler {
   }
 };
 
+}  // namespace
+
 // ------------------------------------------------------------ scalar values
 double PrimitiveProperty(const geometry::Primitive& p, Property prop) {
   switch (prop) {
@@ -324,6 +326,8 @@ double PrimitiveProperty(const geometry::Primitive& p, Property prop) {
     default: return 0;
   }
 }
+
+namespace {
 
 Mass EvalScalar(const Expr& e, const geometry::Primitive& p, const std::vector<Mass>& node_values,
                 const Evaluator::Program& prog) {

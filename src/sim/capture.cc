@@ -47,14 +47,14 @@ void PutBE(std::vector<unsigned char>& v, std::uint32_t x) {
   for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<unsigned char>(x >> s));
 }
 
-void Chunk(std::ofstream& out, const char* type, const std::vector<unsigned char>& data) {
+void Chunk(std::string& out, const char* type, const std::vector<unsigned char>& data) {
   std::vector<unsigned char> buf;
   PutBE(buf, std::uint32_t(data.size()));
   buf.insert(buf.end(), type, type + 4);
   buf.insert(buf.end(), data.begin(), data.end());
   std::uint32_t crc = Crc32(buf.data() + 4, buf.size() - 4) ^ 0xFFFFFFFFu;
   PutBE(buf, crc);
-  out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size()));
+  out.append(reinterpret_cast<const char*>(buf.data()), buf.size());
 }
 
 // zlib stream of stored (uncompressed) deflate blocks.
@@ -77,22 +77,18 @@ std::vector<unsigned char> StoredZlib(const std::vector<unsigned char>& raw) {
 
 }  // namespace
 
-Status WritePng(const std::string& path, int width, int height, const std::vector<std::uint32_t>& rgb) {
-  if (width <= 0 || height <= 0 || rgb.size() != std::size_t(width) * height)
-    return Fail(path, ": image size does not match its pixels");
+std::string EncodePng(int width, int height, const std::vector<std::uint32_t>& rgb) {
+  if (width <= 0 || height <= 0 || rgb.size() != std::size_t(width) * std::size_t(height)) return {};
   std::vector<unsigned char> raw;
-  raw.reserve(std::size_t(height) * (3 * width + 1));
+  raw.reserve(std::size_t(height) * (3 * std::size_t(width) + 1));
   for (int v = 0; v < height; ++v) {
     raw.push_back(0);  // filter: none
     for (int u = 0; u < width; ++u) {
-      std::uint32_t c = rgb[std::size_t(v) * width + u];
+      std::uint32_t c = rgb[std::size_t(v) * std::size_t(width) + std::size_t(u)];
       raw.push_back(c >> 16 & 255), raw.push_back(c >> 8 & 255), raw.push_back(c & 255);
     }
   }
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return Fail(path, ": cannot write");
-  const unsigned char sig[8] = {137, 'P', 'N', 'G', 13, 10, 26, 10};
-  out.write(reinterpret_cast<const char*>(sig), 8);
+  std::string out = {char(137), 'P', 'N', 'G', 13, 10, 26, 10};
   std::vector<unsigned char> ihdr;
   PutBE(ihdr, std::uint32_t(width));
   PutBE(ihdr, std::uint32_t(height));
@@ -100,6 +96,15 @@ Status WritePng(const std::string& path, int width, int height, const std::vecto
   Chunk(out, "IHDR", ihdr);
   Chunk(out, "IDAT", StoredZlib(raw));
   Chunk(out, "IEND", {});
+  return out;
+}
+
+Status WritePng(const std::string& path, int width, int height, const std::vector<std::uint32_t>& rgb) {
+  const std::string png = EncodePng(width, height, rgb);
+  if (png.empty()) return Fail(path, ": image size does not match its pixels");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) return Fail(path, ": cannot write");
+  out.write(png.data(), std::streamsize(png.size()));
   if (!out) return Fail(path, ": cannot write");
   return {};
 }

@@ -270,6 +270,7 @@ PilotResult PilotSession::Adjust(const PilotCommand& k) {
   PilotResult r;
   r.selection = true;
   r.line = "pilot: " + what + " hand " + std::to_string(k.hand);
+  c_->Say(r.line);
   return r;
 }
 
@@ -280,6 +281,7 @@ PilotResult PilotSession::Undo() {
   PilotResult r;
   r.selection = true;
   r.line = "pilot: undo (" + std::to_string(undo_.size()) + " left)";
+  c_->Say(r.line);
   return r;
 }
 
@@ -296,6 +298,7 @@ PilotResult PilotSession::Base(const PilotCommand& k) {
   char buf[120];
   std::snprintf(buf, sizeof buf, "pilot: base at (%.2f, %.2f)", b.t.x(), b.t.y());
   r.line = buf;
+  c_->Say(r.line);
   return r;
 }
 

@@ -134,6 +134,11 @@ struct PrimitiveEvaluation {
   double extents_ms = 0, unimanual_ms = 0, bimanual_ms = 0;  // wall time of each stage
 };
 
+// The value a primitive-level property leaf thresholds (width, height, depth:
+// the box extents; up, circular, area, thickness, radius); 0 for pose and
+// pair properties.
+double PrimitiveProperty(const geometry::Primitive& p, Property prop);
+
 class Evaluator {
  public:
   static Result<Evaluator> Create(const Hierarchy& h, const Embodiment& robot,

@@ -92,7 +92,10 @@ Result<perception::Cloud> Capture(const World& world, const RigidPose& X_WC,
 std::vector<std::uint32_t> Render(const World& world, const RigidPose& X_WC,
                                   const CameraOptions& options = {});
 
-// Writes an RGB image as PNG (uncompressed deflate; no library needed).
+// An RGB image (row-major 0xRRGGBB) as PNG bytes (uncompressed deflate; no
+// library needed); "" when the size does not match the pixels.
+std::string EncodePng(int width, int height, const std::vector<std::uint32_t>& rgb);
+// Writes an RGB image as PNG (EncodePng).
 Status WritePng(const std::string& path, int width, int height,
                 const std::vector<std::uint32_t>& rgb);
 
