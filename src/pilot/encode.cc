@@ -225,7 +225,7 @@ Json DepthImageJson(const perception::Cloud& c, double min_range, double max_ran
 }
 
 Json ExplainChain(const fusion::FusedScene& f, std::size_t pi, int node, std::size_t sample) {
-  Explainer e{f, pi, sample};
+  Explainer e{f, pi, sample, Json::array(), {}};
   e.Node(node, 0);
   return e.out;
 }

@@ -324,6 +324,70 @@ TEST(StrategyTest, PilotScriptsParseAndRejectBadCommands) {
   }
 }
 
+// A pilot session applies one command at a time: a set pose replaces the
+// proposal's, shifts and poses are undone in reverse order, and commands
+// that do not apply now are refused without changing anything.
+TEST(StrategyTest, PilotSessionAdjustsAndUndoes) {
+  PilotOptions o;
+  o.out = TempDir("pilot_session");
+  auto s = PilotSession::Open(o);
+  ASSERT_TRUE(s.ok()) << s.message();
+  PilotSession& p = **s;
+  ASSERT_GT(p.scene().scene_id, 0);
+  auto cmd = [&](const std::string& text) {
+    auto c = ParsePilotCommand(nlohmann::json::parse(text), "c");
+    EXPECT_TRUE(c.ok()) << c.message();
+    auto r = p.Apply(*c);
+    EXPECT_TRUE(r.ok()) << r.message();
+    return r.ok() ? *r : PilotResult{};
+  };
+  EXPECT_NE(cmd(R"({"command": "execute"})").refused.find("choose an OAC first"), std::string::npos);
+  EXPECT_TRUE(cmd(R"({"command": "select", "point": [1.83, -0.1, 0.8]})").selection);
+  ASSERT_TRUE(cmd(R"({"command": "oac", "name": "validate-lean"})").refused.empty());
+  ASSERT_NE(p.proposal(), nullptr);
+  const auto proposed = p.poses();
+  ASSERT_EQ(proposed.size(), 1u);
+  EXPECT_TRUE(cmd(R"({"command": "pose", "hand": 0, "position": [1.7, -0.1, 0.6], "rotation": [0, 0, 1, 0]})")
+                  .refused.empty());
+  EXPECT_NEAR((p.poses()[0].t - Eigen::Vector3d(1.7, -0.1, 0.6)).norm(), 0, 1e-12);
+  EXPECT_NEAR(p.poses()[0].R(0, 0), -1, 1e-12);  // 180° about y
+  const auto set = p.poses();
+  EXPECT_TRUE(cmd(R"({"command": "shift", "delta": [0, 0, 0.05], "hand": 0})").refused.empty());
+  EXPECT_NEAR(p.poses()[0].t.z(), 0.65, 1e-12);
+  EXPECT_EQ(p.undo_depth(), 2u);
+  EXPECT_TRUE(p.Undo().refused.empty());
+  EXPECT_NEAR((p.poses()[0].t - set[0].t).norm(), 0, 1e-12);
+  EXPECT_TRUE(p.Undo().refused.empty());
+  EXPECT_NEAR((p.poses()[0].t - proposed[0].t).norm(), 0, 1e-12);
+  EXPECT_NEAR((p.poses()[0].R - proposed[0].R).norm(), 0, 1e-12);
+  EXPECT_EQ(p.Undo().refused, "nothing to undo");
+  EXPECT_NE(cmd(R"({"command": "shift", "delta": [0, 0, 0.05], "hand": 1})").refused.find("no hand 1"),
+            std::string::npos);
+  EXPECT_TRUE(cmd(R"({"command": "perceive"})").perceived);
+  EXPECT_EQ(p.selected(), 0);
+  EXPECT_EQ(p.proposal(), nullptr);
+  EXPECT_TRUE(p.report().steps.empty());
+}
+
+TEST(StrategyTest, PilotPoseCommandsParse) {
+  auto ok = ParsePilotScript(
+      R"([{"command": "pose", "hand": 1, "position": [1, 2, 3], "rotation": [0.7071068, 0, 0, 0.7071068]}])", "p.json");
+  ASSERT_TRUE(ok.ok()) << ok.message();
+  EXPECT_EQ((*ok)[0].type, PilotCommand::Type::kPose);
+  EXPECT_EQ((*ok)[0].hand, 1);
+  EXPECT_DOUBLE_EQ((*ok)[0].point->z(), 3);
+  EXPECT_NEAR((*ok)[0].rotation[3], 0.7071068, 1e-6);
+  for (const auto& [text, expect] : std::vector<std::pair<std::string, std::string>>{
+           {R"([{"command": "pose", "position": [1, 2], "rotation": [1, 0, 0, 0]}])", "commands[0].position"},
+           {R"([{"command": "pose", "position": [1, 2, 3], "rotation": [2, 0, 0, 0]}])", "unit quaternion"},
+           {R"([{"command": "pose", "position": [1, 2, 3]}])", "commands[0].rotation"},
+           {R"([{"command": "pose", "hand": 2, "position": [1, 2, 3], "rotation": [1, 0, 0, 0]}])", "hand"}}) {
+    auto bad = ParsePilotScript(text, "p.json");
+    ASSERT_FALSE(bad.ok()) << text;
+    EXPECT_NE(bad.message().find(expect), std::string::npos) << bad.message();
+  }
+}
+
 TEST(StrategyTest, BadInputWritesNothing) {
   for (const auto& [scenario, world, robot, pilot, expect] :
        std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>>{
