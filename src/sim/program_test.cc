@@ -6,6 +6,8 @@
 #include "afford/sim/program.h"
 
 #include <gtest/gtest.h>
+
+#include <atomic>
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
@@ -124,6 +126,35 @@ TEST_F(ProgramTest, PickAndPlaceBoxOnTable) {
   EXPECT_LT(Eigen::Map<const Eigen::Vector3d>(v).norm(), 0.01);
   world_->Step(250);
   EXPECT_LT((world_->BodyPose(box).t - X.t).norm(), 0.002);
+}
+
+// The emergency stop (ActionOptions::stop), raised as phase 2 begins (the
+// lift): that phase ends after one physics step, nothing concluded; every
+// phase was announced to on_phase before it ran.
+TEST_F(ProgramTest, StopEndsTheProgramWithinOneStep) {
+  LoadInline(kTable);
+  auto robot = hierarchy::LoadEmbodiment("armar3");
+  ASSERT_TRUE(robot.ok());
+  std::atomic<bool> stop{false};
+  ActionOptions o;
+  o.stop = &stop;
+  auto runner = ProgramRunner::Create(world_.get(), *robot, o);
+  ASSERT_TRUE(runner.ok()) << runner.message();
+  ProgramRequest q = PickAndPlace();
+  std::vector<int> begun;
+  q.on_phase = [&](int k, double) {
+    begun.push_back(k);
+    if (k == 2) stop = true;
+  };
+  auto r = runner->Run(q);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_TRUE(r->stopped);
+  EXPECT_TRUE(r->unstable);
+  EXPECT_EQ(r->failed_phase, 2);
+  EXPECT_EQ(begun, (std::vector<int>{0, 1, 2}));
+  ASSERT_EQ(r->phases.size(), 3u);
+  EXPECT_NEAR(r->phases[2].sim_time, world_->model()->opt.timestep, 1e-9);
+  EXPECT_NE(r->ToJson().find("\"stopped\":true"), std::string::npos);
 }
 
 TEST_F(ProgramTest, KitchenDrawerPulledOpenByItsHandle) {
