@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <filesystem>
 #include <mutex>
@@ -212,6 +213,9 @@ TEST(ServiceTest, PayloadsAfterAChoice) {
   const Json scene = s->SceneMessage();
   ASSERT_FALSE(scene["primitives"].empty());
   EXPECT_FALSE(scene["primitives"][0]["affordances"].empty());
+  std::printf("message sizes (bytes): scene %zu, field %zu (%zu contacts), cloud %zu (%zu points), image %zu\n",
+              scene.dump().size(), f.dump().size(), n, c.dump().size(), c["count"].get<std::size_t>(),
+              im.dump().size());
 }
 
 // Both kinds of OAC: a validation (the board T4) and an execution (remove on
