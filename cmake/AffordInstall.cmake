@@ -20,7 +20,7 @@ install(TARGETS afford RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/afford DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # The data folders that exist in this checkout (worlds/ and oacs/ come with
 # the simulation stages).
-foreach(dir robots hierarchy presets scenes clouds worlds oacs)
+foreach(dir robots hierarchy presets scenes clouds worlds oacs pilot)
   if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/data/${dir})
     install(DIRECTORY data/${dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/afford)
   endif()
