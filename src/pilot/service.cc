@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <ctime>
 #include <exception>
 
@@ -50,16 +51,21 @@ Result<std::string> String(const Json& m, const std::string& type, const char* k
   return m[key].get<std::string>();
 }
 
-Status Crop(const Json& m) {
-  if (!m.contains("crop") || m["crop"].is_null()) return {};
+// The crop box (absent or null: none, an empty box).
+Result<Eigen::AlignedBox3d> Crop(const Json& m) {
+  if (!m.contains("crop") || m["crop"].is_null()) return Eigen::AlignedBox3d();
   const Json& c = m["crop"];
-  for (const char* k : {"min", "max"}) {
-    const Json v = c.is_object() ? c.value(k, Json()) : Json();
-    bool ok = v.is_array() && v.size() == 3;
-    for (std::size_t i = 0; ok && i < 3; ++i) ok = v[i].is_number();
+  Eigen::Vector3d v[2];
+  for (int e = 0; e < 2; ++e) {
+    const char* k = e ? "max" : "min";
+    const Json j = c.is_object() ? c.value(k, Json()) : Json();
+    bool ok = j.is_array() && j.size() == 3;
+    for (std::size_t i = 0; ok && i < 3; ++i) ok = j[i].is_number() && std::isfinite(j[i].get<double>());
     if (!ok) return Fail("pipeline.crop.", k, ": expected [x, y, z]");
+    for (int i = 0; i < 3; ++i) v[e][i] = j[static_cast<std::size_t>(i)].get<double>();
   }
-  return Fail("pipeline.crop: not implemented yet (the camera pipeline perceives whole views); omit it");
+  if ((v[1] - v[0]).minCoeff() <= 0) return Fail("pipeline.crop: expected max > min on every axis");
+  return Eigen::AlignedBox3d(v[0], v[1]);
 }
 
 }  // namespace
@@ -207,7 +213,10 @@ Result<Json> Service::Pipeline(const Json& m) {
   auto source = String(m, "pipeline", "source", "camera");
   if (!source) return source.error();
   if (*source != "camera" && *source != "file") return Fail("pipeline.source: expected \"camera\" or \"file\"");
-  if (*source == "file") return Fail("pipeline.source: \"file\" is not implemented yet; use \"camera\"");
+  auto file = String(m, "pipeline", "file", "");
+  if (!file) return file.error();
+  if (*source == "file" && file->empty()) return Fail("pipeline.file: expected a cloud file (PCD or PLY)");
+  if (*source == "camera") file->clear();
   auto view = String(m, "pipeline", "view", "");
   if (!view) return view.error();
   const auto views = session_->world().HeadViews();
@@ -217,9 +226,10 @@ Result<Json> Service::Pipeline(const Json& m) {
   if (!preset) return preset.error();
   if (*preset != "default") return Fail("pipeline.preset: '", *preset, "' is not a preset (default)");
   if (m.contains("continuous") && !m["continuous"].is_boolean()) return Fail("pipeline.continuous: expected true or false");
-  if (auto s = Crop(m); !s) return s.error();
-  auto r = session_->Perceive(*view);  // continuous: one perception per message
-  if (!r) return r.error();
+  auto crop = Crop(m);
+  if (!crop) return crop.error();
+  auto r = session_->Perceive(*view, *file, *crop);  // continuous: one perception per message
+  if (!r) return Fail("pipeline: ", r.message());
   Broadcast(*r);
   return Json{{"type", "ack"}};
 }

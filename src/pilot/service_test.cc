@@ -155,6 +155,10 @@ TEST(ServiceTest, BadMessagesGetErrorRepliesAndChangeNothing) {
       {{{"type", "cloud"}, {"stage", "raw"}}, "cloud.stage: expected"},
       {{{"type", "pipeline"}, {"source", "disk"}}, "pipeline.source"},
       {{{"type", "pipeline"}, {"view", "nowhere"}}, "pipeline.view: 'nowhere'"},
+      {{{"type", "pipeline"}, {"crop", {{"min", {0, 0}}, {"max", {1, 1, 1}}}}}, "pipeline.crop.min: expected [x, y, z]"},
+      {{{"type", "pipeline"}, {"crop", {{"min", {0, 0, 2}}, {"max", {1, 1, 1}}}}}, "pipeline.crop: expected max > min"},
+      {{{"type", "pipeline"}, {"source", "file"}}, "pipeline.file: expected a cloud file"},
+      {{{"type", "pipeline"}, {"source", "file"}, {"file", "/nonexistent.pcd"}}, "pipeline: "},
       {{{"type", "undo"}}, "undo: nothing to undo"},
   };
   for (const auto& [m, expect] : cases) {
@@ -167,6 +171,29 @@ TEST(ServiceTest, BadMessagesGetErrorRepliesAndChangeNothing) {
   }
   EXPECT_TRUE(s->session().report().steps.empty());
   EXPECT_EQ(s->session().selected(), 0);
+}
+
+// The pipeline: a crop box keeps the primitives inside it; a cloud file is
+// perceived instead of the head views.
+TEST(ServiceTest, PipelineCropsAndReadsCloudFiles) {
+  auto s = OpenService("pipeline");
+  ASSERT_TRUE(s);
+  Inbox in;
+  const std::size_t all = s->session().scene().primitives.size();
+  const Json crop = {{"min", {1.5, -0.6, 0.05}}, {"max", {2.1, 0.4, 1.2}}};  // the board T4 and its stand
+  const Json r = Send1(*s, in, {{"type", "pipeline"}, {"source", "camera"}, {"crop", crop}, {"continuous", false}});
+  ASSERT_EQ(r["type"], "ack") << r.dump();
+  const auto& prims = s->session().scene().primitives;
+  EXPECT_GT(prims.size(), 0u);
+  EXPECT_LT(prims.size(), all);
+  for (const auto& p : prims) EXPECT_LT((p.box.center - Eigen::Vector3d(1.8, -0.1, 0.6)).norm(), 0.9) << p.id;
+  ASSERT_FALSE(in.Of("scene").empty());
+  EXPECT_EQ(in.Of("scene").back()["primitives"].size(), prims.size());
+  const Json f = Send1(*s, in, {{"type", "pipeline"}, {"source", "file"},
+                                {"file", DataDir() + "/clouds/table_scene_mug_stereo_textured.pcd"}});
+  ASSERT_EQ(f["type"], "ack") << f.dump();
+  EXPECT_GT(s->session().scene().primitives.size(), 0u);
+  EXPECT_EQ(s->session().scene().scene_id, 3);
 }
 
 TEST(ServiceTest, PayloadsAfterAChoice) {

@@ -64,7 +64,9 @@ class Context {
   // Perceives from the current base into a new memory scene, adds the
   // carried observations (re-targeted, without their action link) and opens
   // an OAC session on it. Prints one line.
-  Status Perceive(const std::vector<Carried>& carry = {}, const std::string& view = "");
+  // `file`, `crop`: PerceiveOptions (a cloud file instead of the head views; a crop box).
+  Status Perceive(const std::vector<Carried>& carry = {}, const std::string& view = "", const std::string& file = "",
+                  const Eigen::AlignedBox3d& crop = {});
   // The primitive of the latest scene matching (type, centre), or nullptr.
   const geometry::Primitive* Match(geometry::PrimitiveType type, const Eigen::Vector3d& centre) const;
   // Moves the base (the session's reachability and head views follow).

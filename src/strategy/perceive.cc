@@ -2,6 +2,8 @@
 #include "afford/strategy/perceive.h"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 #include "afford/fusion/fusion.h"
 #include "afford/hierarchy/embodiment.h"
@@ -41,6 +43,12 @@ Result<std::size_t> AddFreeSpace(memory::Memory* memory, std::int64_t scene_id, 
   return blocked;
 }
 
+void Crop(const Eigen::AlignedBox3d& box, perception::Cloud* c) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (auto& p : c->points)
+    if (std::isfinite(p.x()) && !box.contains(p.cast<double>())) p.setConstant(nan), ++c->dropped;
+}
+
 }  // namespace
 
 Status PerceiveOptions::Validate() const {
@@ -59,7 +67,12 @@ Result<PerceivedScene> PerceiveIntoMemory(const sim::World& world, const std::st
   q.camera_options.noise = o.noise;
   q.camera_options.threads = o.threads;
   perception::PipelineOptions po = perception::RegisteredSceneOptions(o.threads);
-  if (o.view.empty()) {
+  if (!o.file.empty()) {
+    auto cloud = perception::LoadCloud(o.file);
+    if (!cloud) return cloud.error();
+    ps.cloud = std::move(*cloud);
+    ps.views = 1;
+  } else if (o.view.empty()) {
     auto cloud = sim::CaptureRegistered(world, q, &ps.views);
     if (!cloud) return cloud.error();
     ps.cloud = std::move(*cloud);
@@ -69,10 +82,13 @@ Result<PerceivedScene> PerceiveIntoMemory(const sim::World& world, const std::st
     if (!views) return views.error();
     ps.views = views->size();
     ps.cloud = std::move(views->front().cloud);
+  }
+  if (!o.view.empty() || (!o.file.empty() && ps.cloud.organized())) {  // one frame: finer than the registered grid
     po = perception::DefaultOptions();
     po.up = Eigen::Vector3d::UnitZ();
     po.threads = o.threads;
   }
+  if (!o.crop.isEmpty()) Crop(o.crop, &ps.cloud);
   auto per = perception::Perceive(ps.cloud, po);
   if (!per) return Fail(world.name(), ": perception: ", per.message());
   ps.primitives = std::move(per->primitives);

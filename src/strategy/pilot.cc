@@ -197,8 +197,9 @@ Result<std::unique_ptr<PilotSession>> PilotSession::Open(const PilotOptions& o) 
   return s;
 }
 
-Result<PilotResult> PilotSession::Perceive(const std::string& view) {
-  if (auto s = c_->Perceive({}, view); !s) return s.error();
+Result<PilotResult> PilotSession::Perceive(const std::string& view, const std::string& file,
+                                          const Eigen::AlignedBox3d& crop) {
+  if (auto s = c_->Perceive({}, view, file, crop); !s) return s.error();
   chosen_ = false, selected_ = 0, oac_.clear(), poses_.clear(), undo_.clear();
   PilotResult r;
   r.perceived = r.selection = true;

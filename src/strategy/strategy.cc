@@ -82,9 +82,12 @@ const geometry::Primitive* Context::Match(geometry::PrimitiveType type, const Ei
   return best;
 }
 
-Status Context::Perceive(const std::vector<Carried>& carry, const std::string& view) {
+Status Context::Perceive(const std::vector<Carried>& carry, const std::string& view, const std::string& file,
+                         const Eigen::AlignedBox3d& crop) {
   PerceiveOptions po;
   po.view = view;
+  po.file = file;
+  po.crop = crop;
   po.seed = o_.seed + 1000 * report_.perceptions.size();  // each perception its own noise
   po.threads = o_.threads;
   po.name = o_.scenario + " #" + std::to_string(report_.perceptions.size() + 1);

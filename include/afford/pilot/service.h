@@ -4,7 +4,8 @@
 // tokens, limits and roles and passes the pilot's messages here, one at a
 // time on one worker thread; Stop() may come from any thread.
 //
-// Message types handled: command, pipeline, evaluate, explain, field,
+// Message types handled: command, pipeline (camera or cloud file, crop;
+// continuous is one perception per message), evaluate, explain, field,
 // cloud, image, undo. Every field is validated; a bad message, one that does
 // not apply now (execute before an OAC is chosen) or an unknown type gets
 // {"type": "error", "id", "message"} — one line naming the field, e.g.

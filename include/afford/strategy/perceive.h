@@ -12,6 +12,7 @@
 // about the world comes from this belief, never from the world's state.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -35,6 +36,13 @@ struct PerceiveOptions {
   // registered 2 cm grid: bar handles survive); "" = every head view,
   // registered (perception::RegisteredSceneOptions).
   std::string view;
+  // A cloud file (PCD/PLY, perception::LoadCloud; its viewpoint is its pose
+  // in W) perceived instead of the head views (organized: as a frame, else as
+  // a registered cloud); "" = the world's head views.
+  std::string file;
+  // Points outside this box (W) are dropped before perception (organized
+  // clouds keep their grid: NaN); empty = no crop.
+  Eigen::AlignedBox3d crop;
   fusion::FreeSpaceOptions free_space_options;
   Status Validate() const;
 };

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <atomic>
 #include <functional>
 #include <map>
@@ -113,8 +114,10 @@ class PilotSession {
   // unknown OAC); a command that does not apply now is PilotResult::refused.
   Result<PilotResult> Apply(const PilotCommand& command);
   // Perceives again from the current base: one head view ("" = all,
-  // registered); clears the selection and choice.
-  Result<PilotResult> Perceive(const std::string& view = "");
+  // registered), or a cloud file instead (PerceiveOptions::file), cropped
+  // to a box when one is given; clears the selection and choice.
+  Result<PilotResult> Perceive(const std::string& view = "", const std::string& file = "",
+                               const Eigen::AlignedBox3d& crop = {});
   // Reverts the last shift or pose (refused when there is none).
   PilotResult Undo();
   // Emergency stop, any thread: a running execute ends within one physics
