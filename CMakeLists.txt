@@ -83,6 +83,7 @@ add_subdirectory(src/perception)
 add_subdirectory(src/sim)
 add_subdirectory(src/oac)
 add_subdirectory(src/strategy)
+add_subdirectory(src/pilot)
 add_subdirectory(apps/afford)
 add_subdirectory(web web-cmake)  # the pilot front end (npm, esbuild) into build/web; skipped without node/npm
 add_subdirectory(examples)
