@@ -101,8 +101,14 @@ void Service::Log(const std::string& line) const { Emit({{"type", "log"}, {"time
 
 Json Service::Welcome() {
   Json oacs = Json::array(), affordances = Json::array();
-  for (const auto& o : session_->library().oacs())
-    oacs.push_back({{"name", o.name}, {"kind", std::string(oac::ToString(o.kind))}, {"affordance", o.affordance}});
+  for (const auto& o : session_->library().oacs()) {
+    Json params = Json::array();  // as in afford.oac/1 (a "robot" value: the robot's action limit)
+    for (const auto& p : o.parameters)
+      params.push_back({{"name", p.name}, {"value", p.value}, {"min", p.min}, {"max", p.max}, {"unit", p.unit},
+                        {"description", p.description}, {"from_robot", p.from_robot}});
+    oacs.push_back({{"name", o.name}, {"kind", std::string(oac::ToString(o.kind))}, {"affordance", o.affordance},
+                    {"parameters", params}});
+  }
   for (const auto& n : session_->fused().hierarchy().nodes())
     if (n.affordance) affordances.push_back(n.name);
   return {{"world", world_}, {"robot", session_->robot().name}, {"oacs", oacs}, {"affordances", affordances},
