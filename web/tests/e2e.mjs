@@ -13,7 +13,9 @@
 // Screenshots of every widget and report.json go to $ARTEFACTS (default
 // <repo>/build/web-artefacts). Exits 0 when every check passed, 1 otherwise.
 //   PILOT_URL, ARTEFACTS, CHROMIUM (default /usr/bin/chromium),
-//   E2E_TIMEOUT_S (pipeline and execution, default 180), PILOT_PRIMITIVE (id to click)
+//   E2E_TIMEOUT_S (pipeline and execution, default 180), PILOT_PRIMITIVE (id to click),
+//   PILOT_AFFORDANCE (field to show, default Lift), PILOT_OAC (default remove),
+//   PILOT_EXPECT (the outcome the run must end in, default success)
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -24,6 +26,9 @@ import { startMock } from './mock-server.mjs';
 const here = dirname(fileURLToPath(import.meta.url));
 const ARTEFACTS = resolve(process.env.ARTEFACTS ?? join(here, '..', '..', 'build', 'web-artefacts'));
 const TIMEOUT = 1000 * Number(process.env.E2E_TIMEOUT_S ?? 180);
+const AFFORDANCE = process.env.PILOT_AFFORDANCE ?? 'Lift';
+const OAC = process.env.PILOT_OAC ?? 'remove';
+const EXPECT = process.env.PILOT_EXPECT ?? 'success';
 const ARGS = ['--headless=new', '--no-sandbox', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'];
 const VIEWPORT = { width: 1600, height: 1080 };
 // 1 Mbit/s each way, 40 ms latency; the page must show the scene within
@@ -102,22 +107,22 @@ async function mainRun(browser, url) {
   }
   check('D marks the selection', await page.locator(`${tid(`primitive-${want}`)}.on`).count() === 1);
 
-  // D: the Lift field, then the remove OAC and its proposals.
-  const lift = tid(`affordance-${want}-Lift`);
+  // D: the affordance's field (Lift), then the OAC (remove) and its proposals.
+  const lift = tid(`affordance-${want}-${AFFORDANCE}`);
   let fieldS = null;
-  if (check('the selected primitive affords Lift', await page.locator(lift).count() === 1)) {
+  if (check(`the selected primitive affords ${AFFORDANCE}`, await page.locator(lift).count() === 1)) {
     const t = Date.now();
     await page.click(lift);
     await page.waitForFunction(() => window.afford.fieldPoints() > 0, null, { timeout: 20000 }).catch(() => {});
     fieldS = (Date.now() - t) / 1000;
-    check('the Lift field is drawn as points', await page.evaluate(() => window.afford.fieldPoints()) > 0,
+    check(`the ${AFFORDANCE} field is drawn as points`, await page.evaluate(() => window.afford.fieldPoints()) > 0,
       `${await page.evaluate(() => window.afford.fieldPoints())} contacts, ${fieldS.toFixed(1)} s after the click`);
   }
-  await page.click(tid('oac-remove'), { timeout: 10000 });
-  await page.waitForFunction(() => window.afford.state.selection?.oac === 'remove' && window.afford.state.selection.poses.length > 0,
-    null, { timeout: TIMEOUT });
+  await page.click(tid(`oac-${OAC}`), { timeout: 10000 });
+  await page.waitForFunction((o) => window.afford.state.selection?.oac === o && window.afford.state.selection.poses.length > 0,
+    OAC, { timeout: TIMEOUT });
   const proposals = await page.locator(`${tid('proposal-list')} tr`).count();
-  check('D ranks the proposals of remove', proposals > 0, `${proposals} proposals`);
+  check(`D ranks the proposals of ${OAC}`, proposals > 0, `${proposals} proposals`);
   await page.waitForSelector(`${tid('why-chain')} tr`, { timeout: 20000 }).catch(() => {});
   check('Why this pose lists the chain', await page.locator(`${tid('why-chain')} tr`).count() > 1,
     `${await page.locator(`${tid('why-chain')} tr`).count()} nodes`);
@@ -174,7 +179,7 @@ async function mainRun(browser, url) {
     tid('exec-status'), { timeout: TIMEOUT }).catch(() => {});
   const statuses = await page.evaluate(() => window.__statuses);
   check('E: execution shows in progress', statuses.some((s) => s.startsWith('in progress')), `${statuses.length} status changes`);
-  check('E: execution ends in success', (await page.locator(tid('exec-status')).innerText()) === 'success',
+  check(`E: execution ends in ${EXPECT}`, (await page.locator(tid('exec-status')).innerText()) === EXPECT,
     `${await page.locator(tid('exec-status')).innerText()}; ${await page.locator(tid('exec-outcome')).innerText()}`);
 
   await page.waitForTimeout(300);
@@ -185,7 +190,7 @@ async function mainRun(browser, url) {
   check('C: the 3D canvas is not blank', canvas.colours >= 12 && canvas.foreground > 0.05,
     `${canvas.colours} distinct colours, ${(100 * canvas.foreground).toFixed(0)}% foreground`);
   const logLines = await page.locator(`${tid('event-log')} li`).allInnerTexts();
-  check('E: the event log has the run', logLines.length >= 5 && logLines.some((l) => /outcome of remove/.test(l)),
+  check('E: the event log has the run', logLines.length >= 5 && logLines.some((l) => l.includes(`outcome of ${OAC}`)),
     `${logLines.length} lines`);
 
   // STOP: always accepted; on the mock also during a run.
@@ -231,11 +236,11 @@ async function throttledRun(browser, url) {
     `page loaded in ${tLoaded.toFixed(1)} s, scene drawn at ${usable.toFixed(1)} s; ${bytes.http} B over HTTP, ${bytes.ws} B in ${bytes.frames} WebSocket frames`);
   // Interaction over the same link: select, show a field, choose an OAC.
   const interact = {};
-  const first = await page.evaluate(() => {
+  const first = await page.evaluate((want) => {
     const ps = window.afford?.state.scene?.primitives ?? [];
-    const p = ps.find((x) => x.affordances.some((a) => a.node === 'Lift')) ?? ps.find((x) => x.affordances.length > 0);
-    return p ? { id: p.id, node: p.affordances.some((a) => a.node === 'Lift') ? 'Lift' : p.affordances[0].node } : null;
-  });
+    const p = ps.find((x) => x.affordances.some((a) => a.node === want)) ?? ps.find((x) => x.affordances.length > 0);
+    return p ? { id: p.id, node: p.affordances.some((a) => a.node === want) ? want : p.affordances[0].node } : null;
+  }, AFFORDANCE);
   if (first) {
     const ws0 = bytes.ws;
     let t = Date.now();
@@ -246,12 +251,12 @@ async function throttledRun(browser, url) {
     check(`1 Mbit/s: selecting an affordance draws its field within ${FIELD_S} s`,
       await page.evaluate(() => window.afford.fieldPoints() > 0),
       `${first.node} on #${first.id}: ${interact.field_s.toFixed(1)} s, ${interact.field_bytes} B over the WebSocket`);
-    if (await page.locator(tid('oac-remove')).count()) {
+    if (await page.locator(tid(`oac-${OAC}`)).count()) {
       t = Date.now();
-      await page.click(tid('oac-remove'));
+      await page.click(tid(`oac-${OAC}`));
       await page.waitForSelector(`${tid('proposal-list')} tr`, { timeout: 1000 * FIELD_S }).catch(() => {});
       interact.proposals_s = (Date.now() - t) / 1000;
-      console.log(`info - 1 Mbit/s: remove's proposals listed after ${interact.proposals_s.toFixed(1)} s`);
+      console.log(`info - 1 Mbit/s: ${OAC}'s proposals listed after ${interact.proposals_s.toFixed(1)} s`);
     }
   }
   const file = join(ARTEFACTS, 'throttled-view-canvas.png');
