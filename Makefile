@@ -4,7 +4,7 @@ PRESET    ?= release
 JOBS      ?= $(shell nproc)
 AFFORD    := $(BUILD_DIR)/apps/afford/afford
 
-.PHONY: all deps configure build demo test bench fuzz clean
+.PHONY: all deps configure build demo pilot test bench fuzz clean
 
 all: build
 
@@ -23,6 +23,11 @@ build: configure
 
 demo: build
 	@scripts/demo $(AFFORD)
+
+# The browser pilot interface (docs/PILOT.md) on the walkman world, at
+# http://127.0.0.1:8080/ until Ctrl-C.
+pilot: build
+	@$(AFFORD) pilot --world walkman
 
 # Skipped tests (a dataset of $AFFORD_DATASETS missing) are listed by ctest; their reasons follow.
 test: build

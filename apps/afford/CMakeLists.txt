@@ -16,12 +16,15 @@ add_executable(afford
   cmd_sim_validate.cc
   cmd_oac.cc
   cmd_run.cc
+  cmd_pilot.cc
+  cmd_bench_pilot.cc
 )
 target_link_libraries(afford PRIVATE afford::io afford::hierarchy afford::perception
                       afford::fusion afford::memory afford::selection afford::evaluation)
 target_link_libraries(afford PRIVATE afford::sim afford::selection_scene afford::sim_validate)
 target_link_libraries(afford PRIVATE afford::evaluation_kitchen afford::oac)
 target_link_libraries(afford PRIVATE afford::strategy)
+target_link_libraries(afford PRIVATE afford::pilot)
 target_include_directories(afford PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 afford_add_test(afford_cli_test SOURCES afford_cli_test.cc DEPS afford::io afford::hierarchy)

@@ -23,5 +23,7 @@ int OacRun(int argc, char** argv);            // afford oac run         (cmd_oac
 int OacPddl(int argc, char** argv);           // afford oac pddl        (cmd_oac.cc)
 int OacStats(int argc, char** argv);          // afford oac stats       (cmd_oac.cc)
 int Run(int argc, char** argv);               // afford run SCENARIO    (cmd_run.cc)
+int Pilot(int argc, char** argv);             // afford pilot           (cmd_pilot.cc)
+int BenchPilot(int argc, char** argv);        // afford bench pilot     (cmd_bench_pilot.cc)
 
 }  // namespace afford::cmd

@@ -51,6 +51,8 @@ constexpr Command kCommands[] = {
     {"oac", "stats", afford::cmd::OacStats, "attempts and successes of each OAC, from the memory"},
     {"run", nullptr, afford::cmd::Run,
      "autonomous strategies in a simulated world: perceive, validate, act (valve, clear-path, ...)"},
+    {"pilot", nullptr, afford::cmd::Pilot, "serve the browser pilot interface over a simulated world"},
+    {"bench", "pilot", afford::cmd::BenchPilot, "load test of the pilot server: 20 viewers and a pilot on loopback"},
 };
 
 void PrintHelp() {

@@ -1,0 +1,17 @@
+# The pilot interface's transport (docs/PILOT.md): HTTP and WebSocket on
+# Boost.Beast/Asio (headers only, Debian's libboost-dev; DECISIONS), tokens,
+# limits, roles, the worker that calls the Handler (handler.h); a WebSocket
+# client for the tests and the load test (`afford bench pilot`).
+find_package(Boost 1.74 REQUIRED)
+
+afford_add_library(pilot
+  SOURCES
+    http.cc
+    server.cc
+    client.cc
+    load.cc
+  DEPS afford::core Boost::headers Threads::Threads nlohmann_json::nlohmann_json)
+# WebRoot()'s last resort: the bundle built into the build tree (web/ -> build/web).
+target_compile_definitions(afford_pilot PRIVATE AFFORD_BUILD_WEB_DIR="${PROJECT_BINARY_DIR}/web")
+
+afford_add_test(pilot_server_test SOURCES server_test.cc DEPS afford::pilot LABELS pilot)
