@@ -16,10 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include <boost/asio.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/websocket.hpp>
-
+#include "pilot/beast.h"
 #include "pilot/http.h"
 
 namespace afford::pilot {
@@ -30,15 +27,9 @@ bool NeedsControl(std::string_view type) {
 
 namespace {
 
-namespace net = boost::asio;
-namespace beast = boost::beast;
-namespace websocket = beast::websocket;
-namespace http = beast::http;
-using tcp = net::ip::tcp;
+using namespace detail;  // net, beast, http, websocket, tcp (pilot/beast.h)
 using Clock = std::chrono::steady_clock;
 using Text = std::shared_ptr<const std::string>;
-using detail::Request;
-using detail::Response;
 
 // Client → server types that go to the handler (docs/PILOT.md).
 const std::set<std::string, std::less<>> kHandlerTypes = {
