@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <thread>
 
 #include "afford/pilot/load.h"
@@ -210,6 +211,39 @@ TEST_F(PilotServer, BadMessagesGetOneLineErrorsAndTheConnectionStays) {
   auto ack = c->ReceiveType("ack");
   ASSERT_TRUE(ack);
   EXPECT_EQ((*ack)["id"], 10);
+}
+
+// Mutations of valid messages (a fixed seed): each gets whatever reply it
+// earns, and the connection still answers a ping afterwards.
+TEST_F(PilotServer, MutatedMessagesNeverBreakTheConnection) {
+  ServerOptions o;
+  o.rate = 100000;
+  ASSERT_TRUE(StartServer(o));
+  auto c = Join("viewer");
+  const std::vector<std::string> valid = {
+      R"({"type":"ping","id":1})", R"({"type":"evaluate","hand":0,"pose":{"position":[0,0,1]}})",
+      R"({"type":"command","id":2,"command":{"command":"select","primitive":3}})", R"({"type":"hello","role":"pilot"})"};
+  std::mt19937 rng(7);
+  const std::string alphabet = "{}[]\":,0123456789-.eE truefalsnul\\u";
+  for (int i = 0; i < 300; ++i) {
+    std::string m = valid[rng() % valid.size()];
+    for (int k = 0, n = 1 + int(rng() % 4); k < n && !m.empty(); ++k) {
+      const std::size_t at = rng() % m.size();
+      const char ch = alphabet[rng() % alphabet.size()];
+      switch (rng() % 3) {
+        case 0: m[at] = ch; break;
+        case 1: m.insert(m.begin() + long(at), ch); break;
+        default: m.erase(at, 1);
+      }
+    }
+    ASSERT_TRUE(c->SendText(m)) << m;
+  }
+  ASSERT_TRUE(c->Send({{"type", "ping"}, {"id", 1234}}));
+  for (;;) {
+    auto r = c->Receive();
+    ASSERT_TRUE(r) << r.message();
+    if (r->value("type", "") == "pong" && (*r)["id"] == 1234) break;
+  }
 }
 
 TEST_F(PilotServer, AnOversizedMessageClosesWith1009) {
