@@ -12,6 +12,10 @@
 #include "cli.h"
 #include "commands.h"
 
+// pilot::Service comes from its own branch (issue 11). When it is merged, drop
+// this guard and include service.h plainly: neither make's dependency files
+// nor ccache's direct mode see a header appear under __has_include, so a
+// build tree would keep the object compiled without it.
 #if __has_include("afford/pilot/service.h")
 #include "afford/pilot/service.h"
 #define AFFORD_PILOT_SERVICE 1

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "afford/pilot/load.h"
+#include "pilot/beast.h"
 #include "pilot/client.h"
 #include "pilot/http.h"
 
@@ -401,6 +402,44 @@ TEST_F(PilotServer, AViewerThatDoesNotReadIsDroppedAndTheOthersGoOn) {
   int got = 0;
   while (slow->ReceiveType("image")) ++got;
   EXPECT_LT(got, kCount) << "the slow viewer was cut off";
+}
+
+TEST_F(PilotServer, TheClientPastMaxClientsGets503) {
+  ServerOptions o;
+  o.max_clients = 2;
+  ASSERT_TRUE(StartServer(o));
+  auto a = Join("pilot");
+  auto b = Join("viewer");
+  Client c;
+  EXPECT_EQ(c.Connect("127.0.0.1", port()).message(), "HTTP 503");
+  b->Close();
+  b.reset();
+  // The slot is free once the server has seen b go; a few tries at most.
+  Status st = Fail("not tried");
+  for (int i = 0; i < 50 && !st; ++i) {
+    Client d;
+    st = d.Connect("127.0.0.1", port());
+    if (!st) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(st) << st.message();
+}
+
+TEST_F(PilotServer, GarbageHttpIsDroppedAndTheServerGoesOn) {
+  ASSERT_TRUE(StartServer());
+  for (const std::string& junk : {std::string("GARBAGE\r\n\r\n"), "GET / HTTP/1.1\r\nX: " + std::string(40000, 'a'),
+                                 std::string("\0\1\2\3", 4)}) {
+    detail::net::io_context ioc;
+    detail::tcp::socket s(ioc);
+    s.connect({detail::net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port())});
+    boost::system::error_code ec;
+    detail::net::write(s, detail::net::buffer(junk), ec);
+    s.shutdown(detail::tcp::socket::shutdown_send, ec);
+    char buf[256];
+    while (!ec) s.read_some(detail::net::buffer(buf), ec);  // until the server closes
+  }
+  auto r = HttpGet("127.0.0.1", port(), "/app.js");
+  ASSERT_TRUE(r) << r.message();
+  EXPECT_EQ(r->status, 200);
 }
 
 TEST_F(PilotServer, StartFailsWithOneLineOnABadAddress) {
