@@ -551,10 +551,10 @@ void Server::Impl::Accept() {
 void Server::Impl::ScheduleStats(Clock::time_point last) {
   stats->expires_at(last + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(options.stats_period_s)));
-  stats->async_wait([this](beast::error_code ec) {
+  stats->async_wait([this, last](beast::error_code ec) {
     if (ec) return;
     const auto now = Clock::now();
-    hub.Stats(options.stats_period_s);
+    hub.Stats(std::chrono::duration<double>(now - last).count());
     ScheduleStats(now);
   });
 }
