@@ -6,7 +6,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
-namespace afford::pilot::detail {
+namespace afford::pilot::internal {
 
 namespace net = boost::asio;
 namespace beast = boost::beast;
@@ -14,4 +14,4 @@ namespace http = beast::http;
 namespace websocket = beast::websocket;
 using tcp = net::ip::tcp;
 
-}  // namespace afford::pilot::detail
+}  // namespace afford::pilot::internal

@@ -4,7 +4,7 @@
 
 #include "pilot/beast.h"
 
-namespace afford::pilot::detail {
+namespace afford::pilot::internal {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -69,7 +69,7 @@ Client::~Client() = default;
 Status Client::Connect(const std::string& host, int port, const std::string& target, const std::string& bearer,
                        double timeout_s) {
   Impl& m = *impl_;
-  if (auto st = detail::Connect(m.ioc, m.tcp(), host, port, timeout_s); !st) return st;
+  if (auto st = internal::Connect(m.ioc, m.tcp(), host, port, timeout_s); !st) return st;
   if (!bearer.empty())
     m.ws.set_option(websocket::stream_base::decorator(
         [bearer](websocket::request_type& r) { r.set(http::field::authorization, "Bearer " + bearer); }));
@@ -121,4 +121,4 @@ void Client::Close() {
 
 int Client::close_code() const { return int(impl_->ws.reason().code); }
 
-}  // namespace afford::pilot::detail
+}  // namespace afford::pilot::internal

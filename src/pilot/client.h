@@ -10,7 +10,7 @@
 #include "afford/core/result.h"
 #include "afford/pilot/handler.h"
 
-namespace afford::pilot::detail {
+namespace afford::pilot::internal {
 
 struct HttpResult {
   int status = 0;
@@ -49,4 +49,4 @@ class Client {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace afford::pilot::detail
+}  // namespace afford::pilot::internal

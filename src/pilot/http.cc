@@ -32,7 +32,7 @@ std::string RandomToken() {
   return s;
 }
 
-namespace detail {
+namespace internal {
 namespace {
 
 int Hex(char c) {
@@ -181,5 +181,5 @@ Response ServeFile(const Request& request, const std::string& root) {
   return Reply(request, http::status::not_found, "afford pilot: not found\n");
 }
 
-}  // namespace detail
+}  // namespace internal
 }  // namespace afford::pilot

@@ -8,7 +8,7 @@
 
 #include <boost/beast/http.hpp>
 
-namespace afford::pilot::detail {
+namespace afford::pilot::internal {
 
 namespace http = boost::beast::http;
 using Request = http::request<http::string_body>;
@@ -44,4 +44,4 @@ Response Unauthorized(const Request& request);
 // to build the bundle.
 Response ServeFile(const Request& request, const std::string& root);
 
-}  // namespace afford::pilot::detail
+}  // namespace afford::pilot::internal

@@ -60,7 +60,7 @@ struct ViewerResult {
   std::uint64_t bytes_out = 0;
 };
 
-Status Join(detail::Client& c, int port, const char* role) {
+Status Join(internal::Client& c, int port, const char* role) {
   if (auto st = c.Connect("127.0.0.1", port); !st) return st;
   if (auto st = c.Send({{"type", "hello"}, {"role", role}}); !st) return st;
   auto w = c.ReceiveType("welcome");
@@ -70,7 +70,7 @@ Status Join(detail::Client& c, int port, const char* role) {
 }
 
 void Viewer(int port, Shared& sh, ViewerResult& out) {
-  detail::Client c;
+  internal::Client c;
   if (auto st = Join(c, port, "viewer"); !st) {
     ++sh.failed;
     return sh.Error("viewer: " + st.message());
@@ -97,7 +97,7 @@ void Viewer(int port, Shared& sh, ViewerResult& out) {
 }
 
 void Pilot(int port, int viewers, long n, double period_s, Shared& sh) {
-  detail::Client c;
+  internal::Client c;
   if (auto st = Join(c, port, "pilot"); !st) return sh.Error("pilot: " + st.message()), sh.final_sent.store(0);
   const auto wait_end = Clock::now() + std::chrono::seconds(30);
   while (sh.ready + sh.failed < viewers && Clock::now() < wait_end)

@@ -27,7 +27,7 @@ bool NeedsControl(std::string_view type) {
 
 namespace {
 
-using namespace detail;  // net, beast, http, websocket, tcp (pilot/beast.h)
+using namespace internal;  // net, beast, http, websocket, tcp (pilot/beast.h)
 using Clock = std::chrono::steady_clock;
 using Text = std::shared_ptr<const std::string>;
 
@@ -493,19 +493,19 @@ void HttpSession::Read() {
 void HttpSession::OnRead(beast::error_code ec) {
   if (ec) return (void)stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
   Request request = parser_->release();
-  if (!detail::Authorized(request, hub_.token())) return Write(detail::Unauthorized(request));
+  if (!internal::Authorized(request, hub_.token())) return Write(internal::Unauthorized(request));
   if (websocket::is_upgrade(request)) return Upgrade(std::move(request));
-  Write(detail::ServeFile(request, hub_.root()));
+  Write(internal::ServeFile(request, hub_.root()));
 }
 
 void HttpSession::Upgrade(Request request) {
-  if (detail::TargetPath(detail::Std(request.target())) != "/ws")
-    return Write(detail::Reply(request, http::status::not_found, "afford pilot: the WebSocket is at /ws\n"));
+  if (internal::TargetPath(internal::Std(request.target())) != "/ws")
+    return Write(internal::Reply(request, http::status::not_found, "afford pilot: the WebSocket is at /ws\n"));
   stream_.expires_never();
   const auto s = hub_.Add(std::move(stream_));
   if (!s) {
     // stream_ was not moved from when Add refused.
-    return Write(detail::Reply(request, http::status::service_unavailable, "afford pilot: too many clients\n"));
+    return Write(internal::Reply(request, http::status::service_unavailable, "afford pilot: too many clients\n"));
   }
   s->Accept(std::move(request));
 }

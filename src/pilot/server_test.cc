@@ -21,8 +21,8 @@ namespace afford::pilot {
 namespace {
 
 namespace fs = std::filesystem;
-using detail::Client;
-using detail::HttpGet;
+using internal::Client;
+using internal::HttpGet;
 
 // `command` with {"command": "execute"} runs until Stop() or 5 s, with a
 // `progress` broadcast at the start and an `outcome` broadcast at the end;
@@ -110,14 +110,14 @@ TEST(PilotProtocol, NeedsControlIsTheApplyingTypes) {
 }
 
 TEST(PilotHttp, SafePathRefusesEverythingThatCouldLeaveTheRoot) {
-  EXPECT_EQ(detail::SafePath("/"), "index.html");
-  EXPECT_EQ(detail::SafePath("/app.js"), "app.js");
-  EXPECT_EQ(detail::SafePath("/assets/a%20b.png"), "assets/a b.png");
+  EXPECT_EQ(internal::SafePath("/"), "index.html");
+  EXPECT_EQ(internal::SafePath("/app.js"), "app.js");
+  EXPECT_EQ(internal::SafePath("/assets/a%20b.png"), "assets/a b.png");
   for (const char* bad : {"", "app.js", "/../x", "/a/../../x", "/%2e%2e/x", "/..%2fx", "//etc/passwd", "/a\\b",
                           "/a%00.js", "/a/./b", "/a//b", "/%zz", "/%2"})
-    EXPECT_FALSE(detail::SafePath(bad)) << bad;
-  EXPECT_EQ(detail::ContentType("app.js"), "text/javascript; charset=utf-8");
-  EXPECT_EQ(detail::ContentType("x.bin"), "application/octet-stream");
+    EXPECT_FALSE(internal::SafePath(bad)) << bad;
+  EXPECT_EQ(internal::ContentType("app.js"), "text/javascript; charset=utf-8");
+  EXPECT_EQ(internal::ContentType("x.bin"), "application/octet-stream");
 }
 
 TEST_F(PilotServer, ServesStaticFilesWithTheirContentTypes) {
@@ -428,14 +428,14 @@ TEST_F(PilotServer, GarbageHttpIsDroppedAndTheServerGoesOn) {
   ASSERT_TRUE(StartServer());
   for (const std::string& junk : {std::string("GARBAGE\r\n\r\n"), "GET / HTTP/1.1\r\nX: " + std::string(40000, 'a'),
                                  std::string("\0\1\2\3", 4)}) {
-    detail::net::io_context ioc;
-    detail::tcp::socket s(ioc);
-    s.connect({detail::net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port())});
+    internal::net::io_context ioc;
+    internal::tcp::socket s(ioc);
+    s.connect({internal::net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port())});
     boost::system::error_code ec;
-    detail::net::write(s, detail::net::buffer(junk), ec);
-    s.shutdown(detail::tcp::socket::shutdown_send, ec);
+    internal::net::write(s, internal::net::buffer(junk), ec);
+    s.shutdown(internal::tcp::socket::shutdown_send, ec);
     char buf[256];
-    while (!ec) s.read_some(detail::net::buffer(buf), ec);  // until the server closes
+    while (!ec) s.read_some(internal::net::buffer(buf), ec);  // until the server closes
   }
   auto r = HttpGet("127.0.0.1", port(), "/app.js");
   ASSERT_TRUE(r) << r.message();
