@@ -33,6 +33,13 @@ install(DIRECTORY ${AFFORD_WEB_OUT}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/afford
 # (scripts/test-web; skipped without node, npm or chromium).
 if(AFFORD_BUILD_TESTS)
   add_test(NAME pilot_web_e2e_mock COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-web ${AFFORD_WEB_OUT})
-  set_tests_properties(pilot_web_e2e_mock PROPERTIES SKIP_RETURN_CODE 77 LABELS pilot TIMEOUT 600
+  set_tests_properties(pilot_web_e2e_mock PROPERTIES SKIP_RETURN_CODE 77 LABELS pilot TIMEOUT 600 RESOURCE_LOCK chromium
     ENVIRONMENT "ARTEFACTS=${CMAKE_BINARY_DIR}/web-artefacts")
+  # The same page against the real `afford pilot` (scripts/test-pilot) on the
+  # door world: validate Lean on the door (primitive 1) and see it confirmed
+  # (the locked left leaf holds). The walkman flow (remove T1) is not yet
+  # possible: perception gives T1 no Lift (docs/PILOT.md "Status").
+  add_test(NAME pilot_web_e2e COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-pilot $<TARGET_FILE:afford> ${AFFORD_WEB_OUT})
+  set_tests_properties(pilot_web_e2e PROPERTIES SKIP_RETURN_CODE 77 LABELS pilot TIMEOUT 900 RESOURCE_LOCK chromium
+    ENVIRONMENT "ARTEFACTS=${CMAKE_BINARY_DIR}/web-artefacts-door;PILOT_WORLD=door;PILOT_PRIMITIVE=1;PILOT_AFFORDANCE=Lean;PILOT_OAC=validate-lean;PILOT_EXPECT=confirmed")
 endif()

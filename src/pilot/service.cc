@@ -101,11 +101,14 @@ void Service::Log(const std::string& line) const { Emit({{"type", "log"}, {"time
 
 Json Service::Welcome() {
   Json oacs = Json::array(), affordances = Json::array();
+  hierarchy::ActionLimits limits = session_->robot().actions;
   for (const auto& o : session_->library().oacs()) {
-    Json params = Json::array();  // as in afford.oac/1 (a "robot" value: the robot's action limit)
-    for (const auto& p : o.parameters)
-      params.push_back({{"name", p.name}, {"value", p.value}, {"min", p.min}, {"max", p.max}, {"unit", p.unit},
-                        {"description", p.description}, {"from_robot", p.from_robot}});
+    Json params = Json::array();  // as in afford.oac/1; a "robot" value is this robot's action limit
+    for (const auto& p : o.parameters) {
+      const double* limit = p.from_robot ? oac::ActionLimit(limits, p.name) : nullptr;
+      params.push_back({{"name", p.name}, {"value", limit ? *limit : p.value}, {"min", p.min}, {"max", p.max},
+                        {"unit", p.unit}, {"description", p.description}, {"from_robot", p.from_robot}});
+    }
     oacs.push_back({{"name", o.name}, {"kind", std::string(oac::ToString(o.kind))}, {"affordance", o.affordance},
                     {"parameters", params}});
   }

@@ -18,7 +18,9 @@
 
 #include "afford/core/data_dir.h"
 #include "afford/io/primitives_json.h"
+#include "afford/pilot/server.h"
 #include "afford/strategy/strategy.h"
+#include "client.h"
 
 namespace afford::pilot {
 namespace {
@@ -70,29 +72,34 @@ Json Send1(Service& s, Inbox& in, const Json& m) {
 
 Json Command(const Json& c, int id = 1) { return {{"type", "command"}, {"id", id}, {"command", c}}; }
 
-TEST(ServiceTest, ScriptAsMessagesEndsLikeTheScriptRun) {
-  const std::string script = DataDir() + "/pilot/walkman.json";
-  strategy::RunOptions ro;
-  ro.scenario = "walkman";
-  ro.pilot = script;
-  ro.seed = 1;
-  ro.out = TempDir("run");
-  auto run = strategy::Run(ro);
-  ASSERT_TRUE(run.ok()) << run.message();
-  ASSERT_FALSE(run->steps.empty()) << run->summary;
-
-  auto s = OpenService("service");
-  ASSERT_TRUE(s);
-  Inbox in;
-  auto text = io::ReadTextFile(script);
-  ASSERT_TRUE(text.ok());
-  const Json cmds = Json::parse(*text)["commands"];
-  for (std::size_t i = 0; i < cmds.size(); ++i) {
-    const Json r = Send1(*s, in, Command(cmds[i], static_cast<int>(i)));
-    ASSERT_EQ(r["type"], "ack") << r.dump();
-    EXPECT_EQ(r["id"], i);
+// `afford run walkman --pilot data/pilot/walkman.json` (seed 1), once per test program.
+struct ScriptRun {
+  std::string script = DataDir() + "/pilot/walkman.json";
+  strategy::RunOptions options;
+  Result<strategy::Report> report = Fail("not run");
+  static const ScriptRun& Get() {
+    static const ScriptRun r = [] {
+      ScriptRun x;
+      x.options.scenario = "walkman";
+      x.options.pilot = x.script;
+      x.options.seed = 1;
+      x.options.out = TempDir("run");
+      x.report = strategy::Run(x.options);
+      return x;
+    }();
+    return r;
   }
-  const strategy::Report& got = s->session().report();
+  Json Commands() const {
+    auto text = io::ReadTextFile(script);
+    return text ? Json::parse(*text)["commands"] : Json::array();
+  }
+};
+
+// The service ended where the script run ended: the same steps and outcomes,
+// the same world, the same memory (actions and observations, scene by scene).
+void ExpectSameState(const ScriptRun& sr, Service& s) {
+  const strategy::Report* run = &*sr.report;
+  const strategy::Report& got = s.session().report();
   ASSERT_EQ(got.steps.size(), run->steps.size());
   for (std::size_t k = 0; k < got.steps.size(); ++k) {
     EXPECT_EQ(got.steps[k].oac, run->steps[k].oac);
@@ -101,22 +108,22 @@ TEST(ServiceTest, ScriptAsMessagesEndsLikeTheScriptRun) {
     EXPECT_DOUBLE_EQ(got.steps[k].measured, run->steps[k].measured);
   }
   strategy::Report world;
-  strategy::MeasureWorld(s->session().world(), &world);
+  strategy::MeasureWorld(s.session().world(), &world);
   ASSERT_EQ(world.bodies.size(), run->bodies.size());
   for (const auto& [name, change] : run->bodies) {
     EXPECT_NEAR(world.bodies.at(name).moved, change.moved, 1e-9) << name;
     EXPECT_NEAR(world.bodies.at(name).rotated, change.rotated, 1e-9) << name;
   }
   // The memory: the same actions and observations, scene by scene.
-  auto mem = memory::Memory::Open(ro.out + "/memory.db");
+  auto mem = memory::Memory::Open(sr.options.out + "/memory.db");
   ASSERT_TRUE(mem.ok()) << mem.message();
   auto a = mem->Scenes();
-  auto b = s->session().memory().Scenes();
+  auto b = s.session().memory().Scenes();
   ASSERT_TRUE(a.ok() && b.ok());
   ASSERT_EQ(a->size(), b->size());
   for (std::size_t k = 0; k < a->size(); ++k) {
-    auto aa = mem->Actions((*a)[k].id), ba = s->session().memory().Actions((*b)[k].id);
-    auto ao = mem->Observations((*a)[k].id), bo = s->session().memory().Observations((*b)[k].id);
+    auto aa = mem->Actions((*a)[k].id), ba = s.session().memory().Actions((*b)[k].id);
+    auto ao = mem->Observations((*a)[k].id), bo = s.session().memory().Observations((*b)[k].id);
     ASSERT_TRUE(aa.ok() && ba.ok() && ao.ok() && bo.ok());
     ASSERT_EQ(aa->size(), ba->size());
     for (std::size_t j = 0; j < aa->size(); ++j) EXPECT_EQ((*aa)[j].outcome, (*ba)[j].outcome);
@@ -127,12 +134,63 @@ TEST(ServiceTest, ScriptAsMessagesEndsLikeTheScriptRun) {
       EXPECT_FLOAT_EQ((*ao)[j].outcome.b, (*bo)[j].outcome.b);
     }
   }
+}
+
+TEST(ServiceTest, ScriptAsMessagesEndsLikeTheScriptRun) {
+  const ScriptRun& sr = ScriptRun::Get();
+  ASSERT_TRUE(sr.report.ok()) << sr.report.message();
+  const strategy::Report* run = &*sr.report;
+  ASSERT_FALSE(run->steps.empty()) << run->summary;
+  auto s = OpenService("service");
+  ASSERT_TRUE(s);
+  Inbox in;
+  const Json cmds = sr.Commands();
+  ASSERT_FALSE(cmds.empty());
+  for (std::size_t i = 0; i < cmds.size(); ++i) {
+    const Json r = Send1(*s, in, Command(cmds[i], static_cast<int>(i)));
+    ASSERT_EQ(r["type"], "ack") << r.dump();
+    EXPECT_EQ(r["id"], i);
+  }
+  ExpectSameState(sr, *s);
   // What the pilot saw: an outcome, scenes, selections, proposals, progress.
   ASSERT_FALSE(in.Of("outcome").empty());
   EXPECT_EQ(in.Of("outcome").front()["outcome"], run->steps.front().outcome);
   EXPECT_FALSE(in.Of("progress").empty());
   EXPECT_FALSE(in.Of("proposals").empty());
   EXPECT_GE(in.Of("scene").size(), 2u);
+}
+
+// The same script as a pilot's `command` messages over the WebSocket (the
+// server's transport, control and worker in between) ends in the same state.
+TEST(ServiceTest, ScriptOverTheWebSocketEndsLikeTheScriptRun) {
+  const ScriptRun& sr = ScriptRun::Get();
+  ASSERT_TRUE(sr.report.ok()) << sr.report.message();
+  auto s = OpenService("websocket");
+  ASSERT_TRUE(s);
+  ServerOptions so;
+  so.port = 0;
+  Server server(so);
+  ASSERT_TRUE(server.Start(s.get()).ok());
+  internal::Client pilot;
+  ASSERT_TRUE(pilot.Connect("127.0.0.1", server.port()).ok());
+  ASSERT_TRUE(pilot.Send({{"type", "hello"}, {"role", "pilot"}}).ok());
+  auto welcome = pilot.ReceiveType("welcome");
+  ASSERT_TRUE(welcome.ok()) << welcome.message();
+  EXPECT_EQ((*welcome)["role"], "pilot");
+  const Json cmds = sr.Commands();
+  for (std::size_t i = 0; i < cmds.size(); ++i) {
+    ASSERT_TRUE(pilot.Send(Command(cmds[i], static_cast<int>(i))).ok());
+    Json r = Json::object();  // this command's ack or error; the broadcasts in between are skipped
+    while (!((r.value("type", "") == "ack" || r.value("type", "") == "error") && r.value("id", -1) == int(i))) {
+      auto m = pilot.Receive(300);
+      ASSERT_TRUE(m.ok()) << "command " << i << ": " << m.message();
+      r = *m;
+    }
+    ASSERT_EQ(r["type"], "ack") << r.dump();
+  }
+  pilot.Close();
+  server.Stop();
+  ExpectSameState(sr, *s);
 }
 
 TEST(ServiceTest, BadMessagesGetErrorRepliesAndChangeNothing) {

@@ -121,6 +121,8 @@ async function mainRun(browser, url) {
   await page.click(tid(`oac-${OAC}`), { timeout: 10000 });
   await page.waitForFunction((o) => window.afford.state.selection?.oac === o && window.afford.state.selection.poses.length > 0,
     OAC, { timeout: TIMEOUT });
+  // The proposals message may come after the selection: wait for its rows.
+  await page.waitForSelector(`${tid('proposal-list')} tr`, { timeout: 30000 }).catch(() => {});
   const proposals = await page.locator(`${tid('proposal-list')} tr`).count();
   check(`D ranks the proposals of ${OAC}`, proposals > 0, `${proposals} proposals`);
   await page.waitForSelector(`${tid('why-chain')} tr`, { timeout: 20000 }).catch(() => {});
