@@ -97,9 +97,10 @@ async function mainRun(browser, url) {
   const want = Number(process.env.PILOT_PRIMITIVE ?? (scene.primitives.find((p) => p.type === 'cylinder') ?? scene.primitives[0]).id);
   const at = await page.evaluate((id) => window.afford.screenOf(id), want);
   await page.mouse.click(at.x, at.y);
-  await page.waitForFunction(() => window.afford.state.selection?.primitive != null, null, { timeout: 10000 }).catch(() => {});
-  let picked = await page.evaluate(() => window.afford.state.selection?.primitive ?? null);
-  check('a click in the 3D view selects a primitive', picked !== null, `clicked #${want} at (${at.x.toFixed(0)}, ${at.y.toFixed(0)}), selected #${picked}`);
+  // (primitive 0 is "nothing selected")
+  await page.waitForFunction(() => (window.afford.state.selection?.primitive ?? 0) > 0, null, { timeout: 10000 }).catch(() => {});
+  let picked = await page.evaluate(() => window.afford.state.selection?.primitive ?? 0);
+  check('a click in the 3D view selects a primitive', picked > 0, `clicked #${want} at (${at.x.toFixed(0)}, ${at.y.toFixed(0)}), selected #${picked}`);
   if (picked !== want) {
     await page.click(tid(`primitive-${want}-head`));
     await page.waitForFunction((id) => window.afford.state.selection?.primitive === id, want, { timeout: 10000 });
