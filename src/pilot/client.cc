@@ -39,13 +39,14 @@ Status Connect(net::io_context& ioc, beast::tcp_stream& stream, const std::strin
 }  // namespace
 
 Result<HttpResult> HttpGet(const std::string& host, int port, const std::string& target,
-                           const std::string& bearer, double timeout_s) {
+                           const std::string& bearer, double timeout_s, const std::string& accept_encoding) {
   net::io_context ioc;
   beast::tcp_stream stream(ioc);
   if (auto st = Connect(ioc, stream, host, port, timeout_s); !st) return st.error();
   http::request<http::empty_body> req{http::verb::get, target, 11};
   req.set(http::field::host, host);
   if (!bearer.empty()) req.set(http::field::authorization, "Bearer " + bearer);
+  if (!accept_encoding.empty()) req.set(http::field::accept_encoding, accept_encoding);
   req.keep_alive(false);
   auto ec = RunOne(ioc, stream, timeout_s, [&](auto h) { http::async_write(stream, req, h); });
   if (ec) return Fail("client: GET ", target, ": ", ec.message());
@@ -53,7 +54,8 @@ Result<HttpResult> HttpGet(const std::string& host, int port, const std::string&
   http::response<http::string_body> res;
   ec = RunOne(ioc, stream, timeout_s, [&](auto h) { http::async_read(stream, buffer, res, h); });
   if (ec) return Fail("client: GET ", target, ": ", ec.message());
-  return HttpResult{int(res.result_int()), std::string(res[http::field::content_type]), res.body()};
+  return HttpResult{int(res.result_int()), std::string(res[http::field::content_type]), res.body(),
+                    std::string(res[http::field::content_encoding])};
 }
 
 struct Client::Impl {

@@ -14,12 +14,14 @@ namespace afford::pilot::internal {
 
 struct HttpResult {
   int status = 0;
-  std::string content_type, body;
+  std::string content_type, body, content_encoding;
 };
 
-// GET `target` ("/", "/app.js?token=…"); `bearer` adds "Authorization: Bearer".
+// GET `target` ("/", "/app.js?token=…"); `bearer` adds "Authorization: Bearer",
+// `accept_encoding` an Accept-Encoding header.
 Result<HttpResult> HttpGet(const std::string& host, int port, const std::string& target,
-                           const std::string& bearer = "", double timeout_s = 10);
+                           const std::string& bearer = "", double timeout_s = 10,
+                           const std::string& accept_encoding = "");
 
 class Client {
  public:

@@ -164,6 +164,11 @@ Response Unauthorized(const Request& request) {
   return r;
 }
 
+bool AcceptsGzip(const Request& request) {
+  const std::string_view accept = Std(request[http::field::accept_encoding]);
+  return accept.find("gzip") != std::string_view::npos;
+}
+
 Response ServeFile(const Request& request, const std::string& root) {
   if (request.method() != http::verb::get && request.method() != http::verb::head) {
     Response r = Reply(request, http::status::method_not_allowed, "afford pilot: only GET and HEAD\n");
@@ -174,6 +179,16 @@ Response ServeFile(const Request& request, const std::string& root) {
   if (!rel) return Reply(request, http::status::bad_request, "afford pilot: path refused\n");
   const std::filesystem::path file = std::filesystem::path(root) / *rel;
   std::error_code ec;
+  if (AcceptsGzip(request)) {  // a precompressed sibling (web/build.mjs writes them)
+    std::filesystem::path gz = file;
+    gz += ".gz";
+    if (auto body = std::filesystem::is_regular_file(gz, ec) ? ReadFile(gz) : std::nullopt) {
+      Response r = Reply(request, http::status::ok, std::move(*body), ContentType(*rel));
+      r.set(http::field::content_encoding, "gzip");
+      r.set(http::field::vary, "Accept-Encoding");
+      return r;
+    }
+  }
   auto body = std::filesystem::is_regular_file(file, ec) ? ReadFile(file) : std::nullopt;
   if (body) return Reply(request, http::status::ok, std::move(*body), ContentType(*rel));
   if (*rel == "index.html")

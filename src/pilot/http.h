@@ -42,6 +42,9 @@ Response Unauthorized(const Request& request);
 // GET/HEAD of a file under `root`: 200, 400 (a path refused by SafePath),
 // 404, 405 (another method); "/" without index.html gives a page saying how
 // to build the bundle.
+// The request's Accept-Encoding names gzip: ServeFile then sends FILE.gz
+// (Content-Encoding: gzip) where the web root has one.
+bool AcceptsGzip(const Request& request);
 Response ServeFile(const Request& request, const std::string& root);
 
 }  // namespace afford::pilot::internal

@@ -138,6 +138,26 @@ TEST_F(PilotServer, ServesStaticFilesWithTheirContentTypes) {
   EXPECT_EQ(HttpGet("127.0.0.1", port(), "/nothing.js")->status, 404);
 }
 
+// A browser that accepts gzip gets the precompressed sibling (the bytes of
+// app.js.gz, Content-Encoding gzip, the type of app.js); others the plain file.
+TEST_F(PilotServer, ServesPrecompressedFilesToBrowsersThatAcceptGzip) {
+  Write(root_ / "web" / "app.js.gz", "GZIPPED");
+  ASSERT_TRUE(StartServer());
+  auto gz = HttpGet("127.0.0.1", port(), "/app.js", "", 10, "gzip, deflate, br");
+  ASSERT_TRUE(gz) << gz.message();
+  EXPECT_EQ(gz->body, "GZIPPED");
+  EXPECT_EQ(gz->content_encoding, "gzip");
+  EXPECT_EQ(gz->content_type, "text/javascript; charset=utf-8");
+  auto plain = HttpGet("127.0.0.1", port(), "/app.js", "", 10, "identity");
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->body, "console.log('pilot');");
+  EXPECT_TRUE(plain->content_encoding.empty());
+  auto css = HttpGet("127.0.0.1", port(), "/app.css", "", 10, "gzip");  // no sibling: the file
+  ASSERT_TRUE(css);
+  EXPECT_EQ(css->body, "body{}");
+  EXPECT_TRUE(css->content_encoding.empty());
+}
+
 TEST_F(PilotServer, AMissingBundleGivesAPageSayingHowToBuildIt) {
   ServerOptions o;
   o.web_root = (root_ / "not-built").string();
