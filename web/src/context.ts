@@ -29,6 +29,12 @@ export interface Context {
   listen(fn: (what: string) => void): void;
 }
 
+/** This page's client is the pilot in control (what NeedsControl on the server asks). */
+export function inControl(state: AppState): boolean {
+  const me = state.welcome?.client;
+  return me !== undefined && state.control === me;
+}
+
 export function newState(): AppState {
   return { welcome: null, control: null, scene: null, selection: null, proposals: null, field: null, hand: 0,
     running: null, base: null, hands: [] };

@@ -211,6 +211,10 @@ async function mainRun(browser, url) {
   await viewer.waitForFunction(() => window.afford?.state.welcome !== null, null, { timeout: 30000 }).catch(() => {});
   const role = await viewer.locator(tid('role')).innerText();
   check('a second page is a viewer', /^viewer/.test(role), role);
+  const disabled = await viewer.evaluate(() => ['execute', 'undo', 'pipeline-run']
+    .map((id) => document.querySelector(`[data-testid="${id}"]`)?.disabled === true));
+  check('a viewer\'s pilot-only buttons are disabled, STOP is not',
+    disabled.every(Boolean) && !(await viewer.locator(tid('stop')).isDisabled()), JSON.stringify(disabled));
   await viewer.close();
   check('no page errors', errors.length === 0, errors.join('; '));
   const bytes = await page.evaluate(() => ({ in: window.afford.client.bytesIn, out: window.afford.client.bytesOut }));

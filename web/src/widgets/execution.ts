@@ -3,7 +3,7 @@
 // adjusted pose live while it moves (`evaluate`, at most 20 per second); on
 // release a `pose` command; task parameters; execute with its status; undo;
 // the event log.
-import type { Context } from '../context';
+import { type Context, inControl } from '../context';
 import { byTestId, fmt, h, timeOfDay } from '../dom';
 import { beliefCss } from '../decode';
 import type { OacParameter, Pose } from '../protocol';
@@ -119,9 +119,9 @@ export function executionWidget(ctx: Context): void {
     ctx.view.setPoses(sel?.poses ?? [], sel?.proposed ?? [], ctx.state.hand);
     poseInfo.textContent = poseText(sel?.poses[ctx.state.hand]);
     undo.textContent = `Undo (${sel?.undo ?? 0})`;
-    undo.disabled = !sel || sel.undo === 0;
+    undo.disabled = !inControl(ctx.state) || !sel || sel.undo === 0;
     const oac = ctx.state.welcome?.oacs.find((o) => o.name === sel?.oac);
-    execute.disabled = !sel || !sel.oac || n === 0;
+    execute.disabled = !inControl(ctx.state) || !sel || !sel.oac || n === 0;
     if (params.dataset.oac !== (oac?.name ?? '')) {
       params.dataset.oac = oac?.name ?? '';
       renderParams(oac?.parameters ?? []);
@@ -132,6 +132,7 @@ export function executionWidget(ctx: Context): void {
     if (what === 'control' && ctx.state.running && status.classList.contains('idle')) {
       setStatus('progress', `in progress: ${ctx.state.running}`);
     }
+    if (what === 'control') renderHands();  // the buttons follow the control
     if (what !== 'selection' && what !== 'hand') return;
     renderHands();
     const sel = ctx.state.selection, pose = sel?.poses[ctx.state.hand];

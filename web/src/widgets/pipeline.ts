@@ -19,7 +19,7 @@ export function pipelineWidget(ctx: Context): void {
   const cropMin = CROP_MIN.map((v, i) => numberInput(`crop-min-${i}`, v, 0.1));
   const cropMax = CROP_MAX.map((v, i) => numberInput(`crop-max-${i}`, v, 0.1));
   const continuous = h('input', { type: 'checkbox', testid: 'pipeline-continuous' });
-  const run = h('button', { testid: 'pipeline-run', class: 'primary' }, 'Run pipeline');
+  const run = h('button', { testid: 'pipeline-run', class: 'primary', 'data-pilot-only': true }, 'Run pipeline');
   const stages = h('tbody', { testid: 'pipeline-stages' });
   const summary = h('div', { class: 'muted', testid: 'pipeline-summary' }, 'no scene yet');
 

@@ -1,7 +1,7 @@
 // The header: role and control (take / release), ★ bandwidth (the server's
 // `stats` and the page's own count of bytes received) and the emergency STOP,
 // which is never disabled and sends `stop` whatever the role.
-import type { Context } from '../context';
+import { type Context, inControl } from '../context';
 import { byTestId, h } from '../dom';
 
 function kb(bytes: number): string {
@@ -23,13 +23,16 @@ export function statusWidgets(ctx: Context): void {
   byTestId('control').append(role, take, release);
   const renderRole = () => {
     const me = ctx.state.welcome?.client, pilot = ctx.state.control;
-    const mine = me !== undefined && pilot === me;
+    const mine = inControl(ctx.state);
     role.textContent = !ctx.state.welcome ? 'connecting…'
       : mine ? `pilot (client ${me}, in control)`
       : `viewer (client ${me}; ${pilot === null ? 'nobody in control' : `client ${pilot} in control`})`;
     role.className = `role ${mine ? 'pilot' : 'viewer'}`;
     take.disabled = mine || pilot !== null;
     release.disabled = !mine;
+    // What only the pilot in control may do is disabled for a viewer (widget
+    // E's execute and undo follow inControl themselves); STOP never is.
+    for (const el of document.querySelectorAll<HTMLButtonElement>('[data-pilot-only]')) el.disabled = !mine;
   };
   ctx.listen((what) => { if (what === 'control') renderRole(); });
   renderRole();
