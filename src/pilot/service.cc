@@ -58,11 +58,9 @@ Result<Eigen::AlignedBox3d> Crop(const Json& m) {
   Eigen::Vector3d v[2];
   for (int e = 0; e < 2; ++e) {
     const char* k = e ? "max" : "min";
-    const Json j = c.is_object() ? c.value(k, Json()) : Json();
-    bool ok = j.is_array() && j.size() == 3;
-    for (std::size_t i = 0; ok && i < 3; ++i) ok = j[i].is_number() && std::isfinite(j[i].get<double>());
-    if (!ok) return Fail("pipeline.crop.", k, ": expected [x, y, z]");
-    for (int i = 0; i < 3; ++i) v[e][i] = j[static_cast<std::size_t>(i)].get<double>();
+    auto x = sim::Vec3FromJson(c.is_object() ? c.value(k, Json()) : Json(), std::string("pipeline.crop.") + k);
+    if (!x) return x.error();
+    v[e] = *x;
   }
   if ((v[1] - v[0]).minCoeff() <= 0) return Fail("pipeline.crop: expected max > min on every axis");
   return Eigen::AlignedBox3d(v[0], v[1]);

@@ -51,6 +51,12 @@ Result<RigidPose> PoseFromJson(const nlohmann::json& j, const std::string& at) {
   return X;
 }
 
+Result<Eigen::Vector3d> Vec3FromJson(const nlohmann::json& j, const std::string& at) {
+  double v[3];
+  if (!Numbers(j, 3, v)) return Fail(at, ": expected [x, y, z] (finite numbers, m)");
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
 Result<std::string> ResolveWorld(const std::string& w) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(w, ec)) return w;

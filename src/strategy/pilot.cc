@@ -26,16 +26,6 @@ const std::pair<const char*, Type> kTypes[] = {{"perceive", Type::kPerceive}, {"
                                                {"shift", Type::kShift},       {"pose", Type::kPose},
                                                {"base", Type::kBase},         {"execute", Type::kExecute}};
 
-Result<Eigen::Vector3d> Vec(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 3) return Fail(where, ": expected [x, y, z]");
-  Eigen::Vector3d v;
-  for (int k = 0; k < 3; ++k) {
-    if (!j[k].is_number() || !std::isfinite(j[k].get<double>())) return Fail(where, ": expected [x, y, z] in metres");
-    v[k] = j[k].get<double>();
-  }
-  return v;
-}
-
 }  // namespace
 
 Result<PilotCommand> ParsePilotCommand(const json& j, const std::string& at) {
@@ -58,7 +48,7 @@ Result<PilotCommand> ParsePilotCommand(const json& j, const std::string& at) {
     case Type::kSelect:
       if (auto s = integer("primitive", &c.primitive, 1); !s) return s.error();
       if (j.contains("point")) {
-        auto v = Vec(j["point"], at + ".point");
+        auto v = sim::Vec3FromJson(j["point"], at + ".point");
         if (!v) return v.error();
         c.point = *v;
       }
@@ -74,7 +64,7 @@ Result<PilotCommand> ParsePilotCommand(const json& j, const std::string& at) {
     case Type::kShift: {
       if (auto s = integer("hand", &c.hand, 0); !s) return s.error();
       if (c.hand > 1) return Fail(at, ".hand: expected 0 or 1");
-      auto v = Vec(j.value("delta", json()), at + ".delta");
+      auto v = sim::Vec3FromJson(j.value("delta", json()), at + ".delta");
       if (!v) return v.error();
       if (v->norm() > 0.5) return Fail(at, ".delta: a shift of at most 0.5 m, got ", v->norm());
       c.delta = *v;
@@ -92,7 +82,7 @@ Result<PilotCommand> ParsePilotCommand(const json& j, const std::string& at) {
     }
     case Type::kBase:
       if (j.contains("position")) {
-        auto v = Vec(j["position"], at + ".position");
+        auto v = sim::Vec3FromJson(j["position"], at + ".position");
         if (!v) return v.error();
         c.point = *v;
       }

@@ -46,6 +46,8 @@ nlohmann::json PoseToJson(const RigidPose& X);
 // numbers, |q| = 1 within 1e-3 (normalised). Errors name `at` and the field:
 // "p.json: poses[0].rotation: expected a unit quaternion [w, x, y, z], |q| = 2".
 Result<RigidPose> PoseFromJson(const nlohmann::json& j, const std::string& at);
+// [x, y, z] of finite numbers (metres); errors "<at>: expected [x, y, z] (finite numbers, m)".
+Result<Eigen::Vector3d> Vec3FromJson(const nlohmann::json& j, const std::string& at);
 
 struct ValidationOptions {
   float eta = fusion::kEtaValidation;  // certainty of each validation observation
