@@ -3,12 +3,11 @@
 #include <array>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <system_error>
 
 #include "afford/core/data_dir.h"
+#include "afford/core/file.h"
 #include "afford/pilot/server.h"
 
 namespace afford::pilot {
@@ -65,14 +64,6 @@ bool SameSecret(std::string_view a, std::string_view b) {
   unsigned diff = a.size() != b.size();
   for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) diff |= unsigned(a[i] ^ b[i]);
   return diff == 0;
-}
-
-std::optional<std::string> ReadFile(const std::filesystem::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) return std::nullopt;
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return std::move(ss).str();
 }
 
 constexpr const char* kMissingBundle =
@@ -182,14 +173,15 @@ Response ServeFile(const Request& request, const std::string& root) {
   if (AcceptsGzip(request)) {  // a precompressed sibling (web/build.mjs writes them)
     std::filesystem::path gz = file;
     gz += ".gz";
-    if (auto body = std::filesystem::is_regular_file(gz, ec) ? ReadFile(gz) : std::nullopt) {
+    auto body = std::filesystem::is_regular_file(gz, ec) ? afford::ReadFile(gz.string()) : Fail("no sibling");
+    if (body) {
       Response r = Reply(request, http::status::ok, std::move(*body), ContentType(*rel));
       r.set(http::field::content_encoding, "gzip");
       r.set(http::field::vary, "Accept-Encoding");
       return r;
     }
   }
-  auto body = std::filesystem::is_regular_file(file, ec) ? ReadFile(file) : std::nullopt;
+  auto body = std::filesystem::is_regular_file(file, ec) ? afford::ReadFile(file.string()) : Fail("no file");
   if (body) return Reply(request, http::status::ok, std::move(*body), ContentType(*rel));
   if (*rel == "index.html")
     return Reply(request, http::status::ok, kMissingBundle, "text/html; charset=utf-8");
