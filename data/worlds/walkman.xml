@@ -19,32 +19,34 @@
     <body name="wall" pos="2.4 0 1.25">
       <geom name="wall_slab" type="box" size="0.1 2.5 1.25" rgba="0.82 0.8 0.75 1"/>
     </body>
-    <!-- T1: a loose thin-walled steel pipe ø 6 cm, 1.2 m long (2.5 kg), lying on two fixed supports;
-         a capsule, because fingers cannot hold MuJoCo 2.2 cylinders (ACTIONS.md) -->
+    <!-- T1: a loose thin-walled steel pipe ø 6 cm, 0.9 m long (1.9 kg), lying on two fixed supports;
+         a capsule, because fingers cannot hold MuJoCo 2.2 cylinders (ACTIONS.md). Shorter than the
+         hierarchy's movable_max_extent (1.0 m, SPEC §7): a longer pipe could never be Movable, so
+         never Lift, and the remove OAC the thesis offers for it would never apply. -->
     <body name="T1_pipe" pos="1.2 0.7 0.9">
       <freejoint/>
-      <geom name="T1_tube" class="steel" type="capsule" size="0.03 0.57" zaxis="0 1 0" mass="2.5" rgba="0.85 0.55 0.1 1"/>
+      <geom name="T1_tube" class="steel" type="capsule" size="0.03 0.42" zaxis="0 1 0" mass="1.9" rgba="0.85 0.55 0.1 1"/>
     </body>
     <body name="T1_supports" pos="1.2 0.7 0">
-      <geom name="T1_support0" class="steel" type="box" size="0.03 0.03 0.435" pos="0 -0.5 0.435"/>
-      <geom name="T1_support1" class="steel" type="box" size="0.03 0.03 0.435" pos="0 0.5 0.435"/>
+      <geom name="T1_support0" class="steel" type="box" size="0.03 0.03 0.435" pos="0 -0.33 0.435"/>
+      <geom name="T1_support1" class="steel" type="box" size="0.03 0.03 0.435" pos="0 0.33 0.435"/>
     </body>
     <!-- T2: wooden block 30 × 20 × 15 cm (5.4 kg) -->
     <body name="T2_wood_block" pos="1.1 -0.1 0.075">
       <freejoint/>
       <geom name="T2_block" class="wood" type="box" size="0.15 0.1 0.075"/>
     </body>
-    <!-- T3: steel block 20 × 20 × 15 cm (47 kg) -->
+    <!-- T3: a hollow steel block 20 × 20 × 15 cm, 3 mm walls (4.7 kg) -->
     <body name="T3_metal_block" pos="1.2 -0.6 0.075">
       <freejoint/>
-      <geom name="T3_block" class="steel" type="box" size="0.1 0.1 0.075"/>
+      <geom name="T3_block" class="steel" type="box" size="0.1 0.1 0.075" mass="4.7"/>
     </body>
     <!-- T5: valve on the wall: ø 30 cm wheel on a revolute joint with friction -->
-    <body name="T5_valve_housing" pos="2.3 -0.1 1.0">
+    <body name="T5_valve_housing" pos="2.3 -0.1 0.85">
       <geom name="T5_flange" class="steel" type="cylinder" size="0.07 0.02" zaxis="1 0 0" rgba="0.3 0.3 0.32 1"/>
       <geom name="T5_stem" class="steel" type="cylinder" size="0.018 0.09" zaxis="1 0 0" pos="-0.09 0 0"/>
     </body>
-    <body name="T5_valve_wheel" pos="2.13 -0.1 1.0">
+    <body name="T5_valve_wheel" pos="2.13 -0.1 0.85">
       <joint name="T5_turn" type="hinge" axis="1 0 0" damping="0.5" frictionloss="2" armature="0.02"/>
       <geom name="T5_hub" class="steel" type="cylinder" size="0.03 0.02" zaxis="1 0 0" rgba="0.75 0.12 0.1 1"/>
       <geom name="T5_rim0" class="steel" type="capsule" size="0.012" fromto="0 0.15 0 0 0.1061 0.1061" rgba="0.75 0.12 0.1 1"/>
@@ -60,10 +62,12 @@
       <geom name="T5_spoke2" class="steel" type="capsule" size="0.009" fromto="0 0.03 0 0 0.14 0" rgba="0.75 0.12 0.1 1"/>
       <geom name="T5_spoke3" class="steel" type="capsule" size="0.009" fromto="0 -0.03 0 0 -0.14 0" rgba="0.75 0.12 0.1 1"/>
     </body>
-    <!-- T4: wooden board 70 × 100 × 3 cm (12.6 kg) standing on the floor in front of the valve -->
-    <body name="T4_board" pos="1.85 -0.1 0.5">
+    <!-- T4: a paulownia plank 70 × 90 × 4 cm (6.3 kg, within WALK-MAN's 10 kg payload) standing on the floor in front
+         of the valve, covering its lower half; each side under movable_max_extent, so it can be Lift. 4 cm thick:
+         the simulated fingers squeeze with kp × the travel left to closing (ACTIONS.md), too weakly on a thin board. -->
+    <body name="T4_board" pos="1.85 -0.1 0.45">
       <freejoint/>
-      <geom name="T4_plank" class="wood" type="box" size="0.015 0.35 0.5"/>
+      <geom name="T4_plank" class="wood" type="box" size="0.02 0.35 0.45" density="250"/>
     </body>
   </worldbody>
   <contact><exclude body1="T5_valve_housing" body2="T5_valve_wheel"/></contact>

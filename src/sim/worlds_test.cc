@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "afford/sim/world.h"
@@ -102,7 +103,15 @@ TEST(WorldsTest, WalkmanHasItsFiveTargets) {
   EXPECT_TRUE(Body(w, "T1_pipe").free);  // the pilot removes it (thesis §7.3.3)
   EXPECT_TRUE(Body(w, "T2_wood_block").free);
   EXPECT_TRUE(Body(w, "T3_metal_block").free);
-  EXPECT_GT(Body(w, "T3_metal_block").mass, 5 * Body(w, "T2_wood_block").mass);
+  // Each obstacle can be carried by WALK-MAN (payload 10 kg) and is Movable
+  // (every side under the hierarchy's movable_max_extent, 1 m).
+  for (const char* b : {"T1_pipe", "T2_wood_block", "T3_metal_block", "T4_board"}) {
+    EXPECT_LT(Body(w, b).mass, 10.0) << b;
+    const int g = w.model()->body_geomadr[w.BodyId(b)];
+    const mjtNum* s = w.model()->geom_size + 3 * g;
+    const double longest = w.model()->geom_type[g] == mjGEOM_CAPSULE ? 2 * (s[0] + s[1]) : 2 * std::max({s[0], s[1], s[2]});
+    EXPECT_LT(longest, 1.0) << b;
+  }
   EXPECT_TRUE(Body(w, "T4_board").free);
   EXPECT_TRUE(Body(w, "T5_valve_wheel").jointed);
   // The board stands between the robot and the valve.

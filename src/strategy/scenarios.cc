@@ -44,6 +44,52 @@ std::string Fmt(const char* f, double a) {
   return buf;
 }
 
+// Turns by bi-turn on the best candidate with a reachable pose pair until
+// the successful turns add up to `goal` (rad): a pair whose grasp failed is
+// not tried again, nor one whose hands are both within kNear of it (the
+// tied neighbours meet the same spoke); one that turned the valve is. Only a successful turn
+// counts (M: the wheel followed the hands); a failed grasp may rock the wheel
+// back and forth, which is no progress. Returns the angle turned; *last says
+// how the last attempt ended.
+Result<double> BiTurn(Context& c, const std::vector<Candidate>& cand, double goal, std::string* last) {
+  double turned = 0;
+  *last = "no reachable Bi-Turn pose pair";
+  constexpr double kNear = 0.03;  // m
+  std::vector<std::pair<int, std::vector<sim::RigidPose>>> failed;
+  const auto near = [](const std::vector<sim::RigidPose>& a, const std::vector<sim::RigidPose>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t h = 0; h < a.size(); ++h)
+      if ((a[h].t - b[h].t).norm() > kNear) return false;
+    return true;
+  };
+  const auto untried = [&](int primitive) {
+    return [&failed, &near, primitive](const oac::Proposal& p) {
+      return std::none_of(failed.begin(), failed.end(),
+                          [&](const auto& f) { return f.first == primitive && near(f.second, p.X); });
+    };
+  };
+  while (turned < goal && c.attempts() < c.options().max_attempts) {
+    std::optional<Choice> choice;
+    for (const auto& k : cand) {  // the best primitive with a reachable pair
+      std::string why;
+      auto ch = c.Choose("bi-turn", k.primitive, &why, untried(k.primitive));
+      if (!ch) return ch.error();
+      if (*ch) {
+        choice = *ch;
+        break;
+      }
+      *last = "primitive " + std::to_string(k.primitive) + ": " + why;
+    }
+    if (!choice) break;
+    auto st = c.Execute(*choice);
+    if (!st) return st.error();
+    if (st->outcome == "success") turned += std::fabs(st->measured);
+    if (st->outcome != "success") failed.emplace_back(choice->primitive, choice->proposal.X);
+    *last = st->outcome + " (" + Fmt("%.0f°", st->measured * 180 / M_PI) + ")";
+  }
+  return turned;
+}
+
 }  // namespace
 
 // Valve (thesis §7.3.1): the best reachable Bi-Turn pose pair, turned until
@@ -56,41 +102,13 @@ Status Valve(Context& c) {
   c.Say("Bi-Turn detected on " + std::to_string(cand->size()) + " primitive(s); best: primitive " +
         std::to_string(cand->front().primitive) + Fmt(" (E %.2f)", cand->front().e));
   const double goal = M_PI / 2;
-  double turned = 0;
-  std::string last = "no reachable Bi-Turn pose pair";
-  // A pair whose grasp failed is not tried again; one that turned the valve is.
-  std::vector<std::pair<int, std::vector<std::size_t>>> failed;
-  const auto untried = [&](int primitive) {
-    return [&failed, primitive](const oac::Proposal& p) {
-      return std::find(failed.begin(), failed.end(), std::make_pair(primitive, p.poses)) == failed.end();
-    };
-  };
-  while (turned < goal && c.attempts() < c.options().max_attempts) {
-    std::optional<Choice> choice;
-    for (const auto& k : *cand) {  // the best primitive with a reachable pair
-      std::string why;
-      auto ch = c.Choose("bi-turn", k.primitive, &why, untried(k.primitive));
-      if (!ch) return ch.error();
-      if (*ch) {
-        choice = *ch;
-        break;
-      }
-      last = "primitive " + std::to_string(k.primitive) + ": " + why;
-    }
-    if (!choice) return c.Finish(false, last);
-    auto st = c.Execute(*choice);
-    if (!st) return st.error();
-    // Only a successful turn counts (M: the wheel followed the hands); a failed
-    // grasp may rock the wheel back and forth, which is no progress.
-    if (st->outcome == "success") turned += std::fabs(st->measured);
-    if (st->outcome != "success") failed.emplace_back(choice->primitive, choice->proposal.poses);
-    last = st->outcome + " (" + Fmt("%.0f°", st->measured * 180 / M_PI) + ")";
-  }
-  const bool ok = turned >= goal;
-  return c.Finish(ok, Fmt("valve turned %.0f° in total", turned * 180 / M_PI) + " over " +
+  std::string last;
+  auto turned = BiTurn(c, *cand, goal, &last);
+  if (!turned) return turned.error();
+  const bool ok = *turned >= goal;
+  return c.Finish(ok, Fmt("valve turned %.0f° in total", *turned * 180 / M_PI) + " over " +
                           std::to_string(c.attempts()) + " bi-turn(s)" + (ok ? "" : "; last: " + last));
 }
-
 // Door (thesis Fig. 7.24): validate Lean on both leaves; a locked leaf
 // holds, a free one gives way. The leaves are the two nearest surfaces that
 // afford Lean; when perception found one (coplanar leaves meet with a gap
@@ -220,7 +238,10 @@ Status Kitchen(Context& c) {
 // WALK-MAN (thesis §7.3.3): remove what blocks the valve — the closest
 // primitive with a reachable remove proposal (one that fails is not tried
 // again), perceiving again after each removal — until Bi-Turn has a
-// reachable pose pair; then bi-turn to 90°.
+// reachable pose pair; then bi-turn to 90° (BiTurn). Perception is the front
+// head view as one organized frame: on the registered 2 cm grid the wall
+// breaks into small patches behind the obstacles' shadows, each under
+// movable_max_extent, so each would be a removal candidate.
 Status Walkman(Context& c) {
   std::vector<Eigen::Vector3d> given_up;
   std::string notes;
@@ -228,28 +249,21 @@ Status Walkman(Context& c) {
   while (c.attempts() < c.options().max_attempts) {
     if (perceive) {  // again only after a removal changed the world
       c.SetBase(c.start());
-      if (auto s = c.Perceive(); !s) return s;
+      if (auto s = c.Perceive({}, "head_front"); !s) return s;
       perceive = false;
     }
     auto valve = Candidates(c, "bi-turn");
     if (!valve) return valve.error();
-    for (const auto& k : *valve) {
+    std::string last;
+    for (const auto& k : *valve) {  // a reachable pair on any candidate: turn
       std::string why;
       auto ch = c.Choose("bi-turn", k.primitive, &why);
       if (!ch) return ch.error();
       if (!*ch) continue;
-      double turned = 0;
-      while (turned < M_PI / 2 && c.attempts() < c.options().max_attempts) {
-        auto st = c.Execute(**ch);
-        if (!st) return st.error();
-        if (st->outcome == "success") turned += std::fabs(st->measured);
-        auto again = c.Choose("bi-turn", k.primitive, &why);
-        if (!again) return again.error();
-        if (!*again) break;
-        *ch = *again;
-      }
-      const bool ok = turned >= M_PI / 2;
-      return c.Finish(ok, Fmt("valve turned %.0f°", turned * 180 / M_PI) + notes);
+      auto turned = BiTurn(c, *valve, M_PI / 2, &last);
+      if (!turned) return turned.error();
+      const bool ok = *turned >= M_PI / 2;
+      return c.Finish(ok, Fmt("valve turned %.0f°", *turned * 180 / M_PI) + notes + (ok ? "" : "; last: " + last));
     }
     auto rm = Candidates(c, "remove");
     if (!rm) return rm.error();
@@ -260,15 +274,20 @@ Status Walkman(Context& c) {
     for (const auto& k : *rm) {
       if (std::any_of(given_up.begin(), given_up.end(), [&](const Eigen::Vector3d& g) { return (g - k.centre).norm() < kMatch; }))
         continue;
+      // A load hangs below the hand: of the tied grasps, the one nearest a point
+      // above the centre (a board by its top edge, not by a side where it tilts out).
       std::string why;
-      auto ch = c.Choose("remove", k.primitive, &why);
+      auto ch = c.Choose("remove", k.primitive, &why, nullptr, Eigen::Vector3d(k.centre + Eigen::Vector3d::UnitZ()));
       if (!ch) return ch.error();
       if (!*ch) {
         given_up.push_back(k.centre);
         continue;
       }
       (*ch)->why = "closest removable primitive while the valve is out of reach; " + (*ch)->why;
-      auto st = c.Execute(**ch);
+      // The wrist's limit while carrying: the robot's payload (WALK-MAN: 10 kg),
+      // not the OAC's default, which suits a smaller robot.
+      const double carry_limit = c.robot().actions.payload * 9.81;
+      auto st = c.Execute(**ch, {{"payload_force", carry_limit}});
       if (!st) return st.error();
       if (st->outcome != "success") given_up.push_back(k.centre);
       perceive = st->outcome == "success";

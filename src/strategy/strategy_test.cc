@@ -220,15 +220,29 @@ TEST(StrategyTest, KitchenPullsOpenADrawerFromTheBelief) {
   EXPECT_TRUE(handle) << r.summary;
 }
 
-// WALK-MAN: remove on the closest removable primitives, the valve only from a
-// Bi-Turn pair.
-TEST(StrategyTest, WalkmanRemovesBeforeTurning) {
+// WALK-MAN (thesis §7.3.3): the pipe T1 and the board T4 are removed — each
+// lifted, carried aside and put down (remove's M) — before the valve T5 is
+// turned 90° by bi-turn; every pose from the belief.
+TEST(StrategyTest, WalkmanRemovesThePipeAndTheBoardThenTurnsTheValve) {
   const Report r = RunScenario("walkman");
-  for (const auto& s : r.steps) EXPECT_TRUE(s.oac == "remove" || s.oac == "bi-turn") << s.oac;
-  if (r.success) {
-    EXPECT_GE(std::fabs(r.joints.at("T5_turn")), M_PI / 2 - 0.1);
+  ASSERT_TRUE(r.success) << r.summary;
+  EXPECT_GE(std::fabs(r.joints.at("T5_turn")), M_PI / 2 - 0.1);
+  std::size_t last_remove = 0, first_turn = r.steps.size();
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const Step& s = r.steps[i];
+    ASSERT_TRUE(s.oac == "remove" || s.oac == "bi-turn") << s.oac;
+    if (s.oac == "remove") last_remove = i;
+    if (s.oac == "bi-turn") first_turn = std::min(first_turn, i);
   }
-  EXPECT_FALSE(r.perceptions.empty());
+  EXPECT_LT(last_remove, first_turn);  // removal first, then the valve
+  for (const char* body : {"T1_pipe", "T4_board"}) {
+    bool removed = false;
+    for (const auto& s : r.steps) removed = removed || (s.oac == "remove" && s.outcome == "success" && Touches(s, body));
+    EXPECT_TRUE(removed) << body;
+  }
+  ASSERT_LT(first_turn, r.steps.size());
+  EXPECT_TRUE(Touches(r.steps[first_turn], "T5_valve_wheel"));
+  EXPECT_GE(r.perceptions.size(), 3u);  // again after each removal
 }
 
 // A pilot script: click the board, validate Lean at the best proposal, then
@@ -238,14 +252,14 @@ TEST(StrategyTest, PilotScriptDrivesTheRobot) {
   const std::string dir = TempDir("pilot_script");
   fs::create_directories(dir);
   std::ofstream(dir + "/p.json") << R"({"schema": "afford.pilot-script/1", "commands": [
-      {"command": "select", "point": [1.83, -0.1, 0.8]}, {"command": "oac", "name": "validate-lean"},
+      {"command": "select", "point": [1.2, 0.7, 0.93]}, {"command": "oac", "name": "validate-lift"},
       {"command": "execute"},
-      {"command": "proposal", "index": 1}, {"command": "shift", "delta": [0, 0, -0.02]},
+      {"command": "proposal", "index": 1}, {"command": "shift", "delta": [0, 0.02, 0]},
       {"command": "execute"}]})";
   const Report r = RunScenario("walkman", 1, dir + "/p.json");
   ASSERT_FALSE(r.perceptions.empty());
   ASSERT_FALSE(r.steps.empty()) << r.summary;
-  EXPECT_EQ(r.steps[0].oac, "validate-lean");
+  EXPECT_EQ(r.steps[0].oac, "validate-lift");
   EXPECT_NE(r.steps[0].reason.find("pilot"), std::string::npos);
   if (r.steps.size() == 2) {
     EXPECT_NE(r.steps[1].reason.find("shifted"), std::string::npos);
@@ -342,8 +356,8 @@ TEST(StrategyTest, PilotSessionAdjustsAndUndoes) {
     return r.ok() ? *r : PilotResult{};
   };
   EXPECT_NE(cmd(R"({"command": "execute"})").refused.find("choose an OAC first"), std::string::npos);
-  EXPECT_TRUE(cmd(R"({"command": "select", "point": [1.83, -0.1, 0.8]})").selection);
-  ASSERT_TRUE(cmd(R"({"command": "oac", "name": "validate-lean"})").refused.empty());
+  EXPECT_TRUE(cmd(R"({"command": "select", "point": [1.2, 0.7, 0.93]})").selection);
+  ASSERT_TRUE(cmd(R"({"command": "oac", "name": "validate-lift"})").refused.empty());
   ASSERT_NE(p.proposal(), nullptr);
   const auto proposed = p.poses();
   ASSERT_EQ(proposed.size(), 1u);
