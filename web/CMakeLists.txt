@@ -37,9 +37,13 @@ if(AFFORD_BUILD_TESTS)
     ENVIRONMENT "ARTEFACTS=${CMAKE_BINARY_DIR}/web-artefacts")
   # The same page against the real `afford pilot` (scripts/test-pilot) on the
   # door world: validate Lean on the door (primitive 1) and see it confirmed
-  # (the locked left leaf holds). The walkman flow (remove T1) is not yet
-  # possible: perception gives T1 no Lift (docs/PILOT.md "Status").
+  # (the locked left leaf holds); and on walkman, the flow of issue 11: select
+  # T1 (a click where the pipe lies: perception makes a cylinder or a plane strip
+  # of it, depending on the frame's noise), remove, nudge, execute, success.
   add_test(NAME pilot_web_e2e COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-pilot $<TARGET_FILE:afford> ${AFFORD_WEB_OUT})
   set_tests_properties(pilot_web_e2e PROPERTIES SKIP_RETURN_CODE 77 LABELS pilot TIMEOUT 900 RESOURCE_LOCK chromium
     ENVIRONMENT "ARTEFACTS=${CMAKE_BINARY_DIR}/web-artefacts-door;PILOT_WORLD=door;PILOT_PRIMITIVE=1;PILOT_AFFORDANCE=Lean;PILOT_OAC=validate-lean;PILOT_EXPECT=confirmed")
+  add_test(NAME pilot_web_e2e_walkman COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-pilot $<TARGET_FILE:afford> ${AFFORD_WEB_OUT})
+  set_tests_properties(pilot_web_e2e_walkman PROPERTIES SKIP_RETURN_CODE 77 LABELS pilot TIMEOUT 900 RESOURCE_LOCK chromium
+    ENVIRONMENT "ARTEFACTS=${CMAKE_BINARY_DIR}/web-artefacts-walkman;PILOT_WORLD=walkman;PILOT_POINT=1.2,0.7,0.93;PILOT_AFFORDANCE=Lift;PILOT_OAC=remove;PILOT_EXPECT=success")
 endif()

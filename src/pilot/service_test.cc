@@ -258,7 +258,7 @@ TEST(ServiceTest, PayloadsAfterAChoice) {
   auto s = OpenService("payloads");
   ASSERT_TRUE(s);
   Inbox in;
-  ASSERT_EQ(Send1(*s, in, Command({{"command", "select"}, {"point", {1.22, 1.17, 0.45}}}))["type"], "ack");
+  ASSERT_EQ(Send1(*s, in, Command({{"command", "select"}, {"point", {1.2, 1.03, 0.45}}}))["type"], "ack");
   ASSERT_EQ(Send1(*s, in, Command({{"command", "oac"}, {"name", "remove"}}))["type"], "ack");
   const Json sel = s->SelectionMessage();
   ASSERT_EQ(sel["poses"].size(), 1u);
@@ -303,11 +303,11 @@ TEST(ServiceTest, PayloadsAfterAChoice) {
               im.dump().size());
 }
 
-// Both kinds of OAC: a validation (the board T4) and an execution (remove on
-// T1's support).
+// Both kinds of OAC: a validation (Lift on the pipe T1) and an execution
+// (remove on T1's support).
 TEST(ServiceTest, StopEndsARunningOac) {
   for (const auto& [oac, point] : std::vector<std::pair<std::string, Json>>{
-           {"validate-lean", {1.83, -0.1, 0.8}}, {"remove", {1.22, 1.17, 0.45}}}) {
+           {"validate-lift", {1.2, 0.7, 0.93}}, {"remove", {1.2, 1.03, 0.45}}}) {
     auto s = OpenService("stop_" + oac);
     ASSERT_TRUE(s);
     Inbox in;

@@ -96,6 +96,7 @@ function main(): void {
     client, state, view,
     nudge: (dx: number, dy: number, dz: number) => view.nudge([dx, dy, dz] as Vec3),
     screenOf: (id: number) => view.screenOf(id),
+    screenOfPoint: (x: number, y: number, z: number) => view.screenOfPoint([x, y, z] as Vec3),
     gizmoScreen: () => view.gizmoScreen(),
     fieldPoints: () => view.fieldPoints(),
     cloudStages: () => view.cloudStages(),

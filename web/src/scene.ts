@@ -290,6 +290,11 @@ export class SceneView {
     return this.toPage(c);
   }
 
+  /** Page coordinates of a world point (for tests: a click where an object is). */
+  screenOfPoint(p: Vec3): { x: number; y: number } {
+    return this.toPage(v3(p));
+  }
+
   /** Page coordinates of the gizmo's centre and of a point `d` m along world x from it. */
   gizmoScreen(d = 0.1): { center: { x: number; y: number }; xAxis: { x: number; y: number } } | null {
     const o = this.gizmoHand >= 0 ? this.hands.children[this.gizmoHand] : null;

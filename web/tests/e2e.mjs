@@ -14,6 +14,7 @@
 // <repo>/build/web-artefacts). Exits 0 when every check passed, 1 otherwise.
 //   PILOT_URL, ARTEFACTS, CHROMIUM (default /usr/bin/chromium),
 //   E2E_TIMEOUT_S (pipeline and execution, default 180), PILOT_PRIMITIVE (id to click),
+//   PILOT_POINT ("x,y,z": click where that world point is drawn instead),
 //   PILOT_AFFORDANCE (field to show, default Lift), PILOT_OAC (default remove),
 //   PILOT_EXPECT (the outcome the run must end in, default success)
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -93,13 +94,18 @@ async function mainRun(browser, url) {
   check('A shows the stages with times', (await page.locator(`${tid('pipeline-stages')} tr`).count()) === scene.stages.length,
     `${scene.stages.length} stages`);
 
-  // C: click the primitive in the 3D view (T1: the first cylinder).
-  const want = Number(process.env.PILOT_PRIMITIVE ?? (scene.primitives.find((p) => p.type === 'cylinder') ?? scene.primitives[0]).id);
-  const at = await page.evaluate((id) => window.afford.screenOf(id), want);
+  // C: click the primitive in the 3D view: where PILOT_POINT is in the world
+  // (whatever perception made of the object there), else PILOT_PRIMITIVE's
+  // centre, else the first cylinder's (T1).
+  const point = process.env.PILOT_POINT ? process.env.PILOT_POINT.split(',').map(Number) : null;
+  let want = Number(process.env.PILOT_PRIMITIVE ?? (scene.primitives.find((p) => p.type === 'cylinder') ?? scene.primitives[0]).id);
+  const at = point ? await page.evaluate((q) => window.afford.screenOfPoint(...q), point)
+    : await page.evaluate((id) => window.afford.screenOf(id), want);
   await page.mouse.click(at.x, at.y);
   // (primitive 0 is "nothing selected")
   await page.waitForFunction(() => (window.afford.state.selection?.primitive ?? 0) > 0, null, { timeout: 10000 }).catch(() => {});
   let picked = await page.evaluate(() => window.afford.state.selection?.primitive ?? 0);
+  if (point && picked > 0) want = picked;
   check('a click in the 3D view selects a primitive', picked > 0, `clicked #${want} at (${at.x.toFixed(0)}, ${at.y.toFixed(0)}), selected #${picked}`);
   if (picked !== want) {
     await page.click(tid(`primitive-${want}-head`));
