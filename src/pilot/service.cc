@@ -134,8 +134,12 @@ Json Service::SceneMessage() const {
   Json prims = Json::array();
   for (std::size_t i = 0; i < f.primitive_count(); ++i)
     prims.push_back(internal::PrimitiveJson(f.primitive(i), f.evaluation(i), f.hierarchy()));
-  const Json stages = Json::array({{{"name", "perception"}, {"ms", s.perception_ms}, {"captured", captured_}},
-                                   {{"name", "detection"}, {"ms", s.detection_ms}, {"captured", captured_}}});
+  // The pipeline's stages (thesis Fig. 6.5): every one passed by the frame captured at `captured_`.
+  Json stages = Json::array();
+  for (const auto& [name, ms] : {std::pair<const char*, double>{"capture and registration", s.capture_ms},
+                                 {"filter", s.stages.preprocess_ms}, {"segmentation", s.stages.segment_ms},
+                                 {"primitives", s.stages.primitives_ms}, {"affordances", s.detection_ms}})
+    stages.push_back({{"name", name}, {"ms", ms}, {"captured", captured_}});
   return {{"type", "scene"}, {"scene", s.scene_id}, {"captured", captured_}, {"stages", stages}, {"primitives", prims}};
 }
 

@@ -89,9 +89,11 @@ Result<PerceivedScene> PerceiveIntoMemory(const sim::World& world, const std::st
     po.threads = o.threads;
   }
   if (!o.crop.isEmpty()) Crop(o.crop, &ps.cloud);
+  ps.capture_ms = Ms(t0);
   auto per = perception::Perceive(ps.cloud, po);
   if (!per) return Fail(world.name(), ": perception: ", per.message());
   ps.primitives = std::move(per->primitives);
+  ps.stages = per->times;
   ps.perception_ms = Ms(t0);
 
   t0 = Clock::now();

@@ -22,6 +22,7 @@
 #include "afford/geometry/primitive.h"
 #include "afford/memory/memory.h"
 #include "afford/perception/cloud.h"
+#include "afford/perception/pipeline.h"
 #include "afford/sim/world.h"
 
 namespace afford::strategy {
@@ -54,6 +55,8 @@ struct PerceivedScene {
   sim::RigidPose base;                          // base the views were taken from
   std::size_t views = 0, free_space_blocked = 0;
   double perception_ms = 0;  // capture, registration, segmentation, primitives
+  double capture_ms = 0;     // of which: the head views captured and registered (or the file read)
+  perception::StageTimes stages;  // of which: preprocess (filter), segmentation, primitives
   double detection_ms = 0;   // scene into the memory, visual G-Prismatic, free space (a run adds
                              // the OAC session's evaluation of the whole hierarchy)
 };
