@@ -22,6 +22,7 @@
 #include <numeric>
 #include <random>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "organized.h"
 
@@ -727,15 +728,15 @@ void CurvedSegments(const Context& cx, const Segmentation& seg, const std::vecto
 // connected inliers run at least thin_elongation · r along the axis. Narrow
 // planes that it covers by half or more are replaced by it.
 
-// In-plane extent of a plane's inliers along their minor principal axis (m).
-double PlaneWidth(const Context& cx, const geometry::Primitive& p) {
-  const auto* pl = p.plane();
-  if (!pl || p.inliers.size() < 3) return 1e9;
-  const Vec3 e1 = pl->normal.unitOrthogonal(), e2 = pl->normal.cross(e1);
+// In-plane extent of points `idx` on a plane of normal n along their minor
+// principal axis (m).
+double InPlaneWidth(const Context& cx, const Vec3& n, const std::vector<int>& idx) {
+  if (idx.size() < 3) return 1e9;
+  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> uv;
-  uv.reserve(p.inliers.size());
-  for (int i : p.inliers) {
+  uv.reserve(idx.size());
+  for (int i : idx) {
     const Vec3 q = cx.f.points[i].cast<double>();
     uv.emplace_back(q.dot(e1), q.dot(e2));
     mean += uv.back();
@@ -748,6 +749,12 @@ double PlaneWidth(const Context& cx, const geometry::Primitive& p) {
   double lo = 1e18, hi = -1e18;
   for (const auto& v : uv) { const double t = v.dot(minor); lo = std::min(lo, t); hi = std::max(hi, t); }
   return hi - lo;
+}
+
+// ... of a plane primitive's inliers (1e9 for other primitives).
+double PlaneWidth(const Context& cx, const geometry::Primitive& p) {
+  const auto* pl = p.plane();
+  return pl ? InPlaneWidth(cx, pl->normal, p.inliers) : 1e9;
 }
 
 // Cylinder through two oriented points (axis n₁ × n₂); false if ill-posed.
@@ -785,21 +792,25 @@ bool ThinInlier(const Context& cx, const Model& m, int i) {
   return !n.allFinite() || n.cast<double>().dot(radial) > 0.7 * d;
 }
 
-// The largest connected part of `idx` (sorted): points in 26-adjacent cells
-// of a cluster_tolerance grid are connected (linear time; a k-d tree's
-// radius searches cost more than the rest of the thin-cylinder search).
-std::vector<int> LargestCluster(const Context& cx, const std::vector<int>& idx) {
+// Connected parts of `idx` (sorted), largest first, each sorted: points in
+// 26-adjacent cells of a cluster_tolerance grid are connected (linear time; a
+// k-d tree's radius searches cost more than the rest of the thin-cylinder search).
+long CellKey(long x, long y, long z) { return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF); }
+
+std::array<long, 3> CellOf(const Eigen::Vector3f& p, double cell) {
+  return {static_cast<long>(std::floor(p.x() / cell)), static_cast<long>(std::floor(p.y() / cell)),
+          static_cast<long>(std::floor(p.z() / cell))};
+}
+
+std::vector<std::vector<int>> Clusters(const Context& cx, const std::vector<int>& idx) {
   if (idx.empty()) return {};
   const double cell = cx.o.cluster_tolerance;
-  auto key = [](long x, long y, long z) { return ((x & 0x1FFFFF) << 42) | ((y & 0x1FFFFF) << 21) | (z & 0x1FFFFF); };
   std::unordered_map<long, int> id;
   std::vector<std::array<long, 3>> cells;
   std::vector<int> of(idx.size());
   for (std::size_t k = 0; k < idx.size(); ++k) {
-    const Eigen::Vector3f& p = cx.f.points[idx[k]];
-    const std::array<long, 3> c = {static_cast<long>(std::floor(p.x() / cell)), static_cast<long>(std::floor(p.y() / cell)),
-                                   static_cast<long>(std::floor(p.z() / cell))};
-    auto [it, fresh] = id.try_emplace(key(c[0], c[1], c[2]), static_cast<int>(cells.size()));
+    const std::array<long, 3> c = CellOf(cx.f.points[idx[k]], cell);
+    auto [it, fresh] = id.try_emplace(CellKey(c[0], c[1], c[2]), static_cast<int>(cells.size()));
     if (fresh) cells.push_back(c);
     of[k] = it->second;
   }
@@ -810,18 +821,25 @@ std::vector<int> LargestCluster(const Context& cx, const std::vector<int>& idx) 
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy)
         for (long dz = -1; dz <= 1; ++dz) {
-          auto it = id.find(key(cells[c][0] + dx, cells[c][1] + dy, cells[c][2] + dz));
+          auto it = id.find(CellKey(cells[c][0] + dx, cells[c][1] + dy, cells[c][2] + dz));
           if (it == id.end()) continue;
           const int a = find(static_cast<int>(c)), b = find(it->second);
           if (a != b) parent[std::max(a, b)] = std::min(a, b);
         }
-  std::vector<int> size(cells.size(), 0);
-  for (int c : of) ++size[find(c)];
-  const int best = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
-  std::vector<int> out;
-  for (std::size_t k = 0; k < idx.size(); ++k)
-    if (find(of[k]) == best) out.push_back(idx[k]);
+  std::vector<int> part(cells.size(), -1);
+  std::vector<std::vector<int>> out;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    int& q = part[find(of[k])];
+    if (q < 0) q = static_cast<int>(out.size()), out.emplace_back();
+    out[q].push_back(idx[k]);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return out;
+}
+
+std::vector<int> LargestCluster(const Context& cx, const std::vector<int>& idx) {
+  auto parts = Clusters(cx, idx);
+  return parts.empty() ? std::vector<int>{} : std::move(parts.front());
 }
 
 // Geometric least squares (Gauss-Newton, 8 steps) of a cylinder's axis,
@@ -1032,6 +1050,96 @@ void ThinCylinders(const Context& cx, const Segmentation& seg, const Vec3& up,
   }
 }
 
+// ---------------------------------------------------------------- thin planar assemblies
+// A hand wheel (rim and spokes), a grille or a rack: thin parts in one plane
+// whose normals turn faster than the segmentation's smoothness, so that they
+// break into segments each too small for a primitive (min_inliers) and their
+// points stay unexplained. The points no primitive explains are split into
+// connected clusters (cluster_tolerance cells); in each, RANSAC planes are
+// peeled, and a plane whose connected inliers (≥ min_inliers) come from at
+// least thin_plane_parts segments becomes one plane primitive. Its boundary
+// is the outer ring of the concave hull: it covers the assembly's extent (a
+// wheel's disc), not only the parts.
+// Whether plane f's inliers are thin parts: ≥ thin_plane_parts segments
+// whose inliers are at most 2 · thin_max_radius wide in the plane, holding
+// half of the inliers or more.
+bool ThinParts(const Context& cx, const Segmentation& seg, const Fitted& f) {
+  std::map<int, std::vector<int>> parts;
+  for (int i : f.inliers)
+    if (seg.segment[i] >= 0) parts[seg.segment[i]].push_back(i);
+  int thin = 0;
+  std::size_t held = 0;
+  for (const auto& [segment, idx] : parts)
+    if (InPlaneWidth(cx, f.m.n, idx) <= 2 * cx.o.thin_max_radius) ++thin, held += idx.size();
+  return thin >= cx.o.thin_plane_parts && 2 * held >= f.inliers.size();
+}
+
+// Whether a point lies in or next to (26-adjacent) a cluster_tolerance cell
+// holding an explained point: boundary slivers between primitives lie there,
+// a free-standing assembly does not.
+class NearExplained {
+ public:
+  NearExplained(const Context& cx, const std::vector<char>& explained) : cx_(cx) {
+    for (std::size_t i = 0; i < explained.size(); ++i)
+      if (explained[i]) {
+        const auto c = CellOf(cx.f.points[i], cx.o.cluster_tolerance);
+        cells_.insert(CellKey(c[0], c[1], c[2]));
+      }
+  }
+  bool operator()(int i) const {
+    const auto c = CellOf(cx_.f.points[i], cx_.o.cluster_tolerance);
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz)
+          if (cells_.count(CellKey(c[0] + dx, c[1] + dy, c[2] + dz))) return true;
+    return false;
+  }
+
+ private:
+  const Context& cx_;
+  std::unordered_set<long> cells_;
+};
+
+void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<int>& lab, const Vec3& up,
+                std::vector<std::vector<geometry::Primitive>>* prims,
+                std::vector<std::vector<std::vector<int>>>* extra) {
+  const std::size_t n = cx.f.points.size();
+  std::vector<char> explained(n, 0);
+  for (std::size_t g = 0; g < prims->size(); ++g)
+    for (std::size_t j = 0; j < (*prims)[g].size(); ++j) {
+      for (int i : (*prims)[g][j].inliers) explained[i] = 1;
+      for (int i : (*extra)[g][j]) explained[i] = 1;
+    }
+  std::vector<int> pool;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!explained[i]) pool.push_back(static_cast<int>(i));
+  const NearExplained near(cx, explained);
+  std::mt19937 rng(cx.o.seed);
+  for (std::vector<int>& idx : Clusters(cx, pool)) {
+    for (int round = 0; round < 4 && static_cast<int>(idx.size()) >= cx.o.min_inliers; ++round) {
+      Fitted f;
+      if (!RansacPlane(cx, idx, &rng, &f)) break;
+      std::sort(f.inliers.begin(), f.inliers.end());
+      idx = Minus(idx, f.inliers);
+      f.inliers = LargestCluster(cx, f.inliers);
+      if (static_cast<int>(f.inliers.size()) < cx.o.min_inliers) break;
+      std::size_t touching = 0;
+      for (int i : f.inliers) touching += near(i);
+      if (2 * touching > f.inliers.size() || !ThinParts(cx, seg, f)) continue;
+      double ss = 0;
+      for (int i : f.inliers) { const double e = Distance(f.m, cx.f.points[i].cast<double>()); ss += e * e; }
+      f.rms = std::sqrt(ss / static_cast<double>(f.inliers.size()));
+      f.segment = seg.segment[f.inliers[0]];
+      geometry::Primitive p;
+      if (!ToPrimitive(cx, f, up, &p)) continue;
+      const int group = lab[f.inliers[0]] >= 0 && lab[f.inliers[0]] < static_cast<int>(prims->size()) ? lab[f.inliers[0]] : 0;
+      if (prims->empty()) { prims->emplace_back(); extra->emplace_back(); }
+      (*prims)[group].push_back(std::move(p));
+      (*extra)[group].emplace_back();
+    }
+  }
+}
+
 }  // namespace
 
 Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& seg,
@@ -1090,6 +1198,7 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
   }
   if (use_patch) CurvedSegments(cx, seg, members, up, &prims, &extra);
   if (o.method == PrimitiveMethod::kFit && o.thin_cylinders && o.fit_cylinders) ThinCylinders(cx, seg, up, &prims, &extra);
+  if (o.method == PrimitiveMethod::kFit && o.thin_planes) ThinPlanes(cx, seg, lab, up, &prims, &extra);
   PrimitiveSet out;
   out.label.assign(frame.points.size(), -1);
   for (std::size_t g = 0; g < prims.size(); ++g)

@@ -9,6 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "afford/hierarchy/engine.h"
@@ -153,6 +154,52 @@ TEST(SimPerceptionTest, ClearPathPipeRegisteredViews) {
   GTEST_SKIP() << "known gap (issue 10): the ø 5 cm pipe on its stands merges with them in the registered clear-path cloud";
   Simulated s = Perceive("clear-path", "");
   ExpectPipeCylinder(s, FindCylinder(s.world, "pipe_tube"));
+}
+
+
+// The bundled valve's spoked wheel (issue 9, thesis §7.3.1): rim capsules,
+// spokes and hub break into segments too small for a primitive in the
+// registered cloud; the thin-planes pass makes them one plane whose hull is
+// the wheel's disc: round (circularity), centred on the wheel's axis, of its
+// outer radius, standing off the wall.
+TEST(SimPerceptionTest, ValveSpokedWheelIsOneRoundPlane) {
+  Simulated s = Perceive("valve", "");
+  const mjModel* m = s.world.model();
+  const int body = mj_name2id(m, mjOBJ_BODY, "valve_wheel");
+  ASSERT_GE(body, 0);
+  const Eigen::Vector3d centre(s.world.data()->xpos[3 * body], s.world.data()->xpos[3 * body + 1],
+                               s.world.data()->xpos[3 * body + 2]);
+  // Outer radius: the farthest capsule end from the wheel's centre, plus its radius.
+  double radius = 0;
+  int label = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_bodyid[g] != body || m->geom_type[g] != mjGEOM_CAPSULE) continue;
+    label = s.world.GeomLabel(g);
+    const mjtNum* R = s.world.data()->geom_xmat + 9 * g;
+    const Eigen::Vector3d c(s.world.data()->geom_xpos[3 * g], s.world.data()->geom_xpos[3 * g + 1],
+                            s.world.data()->geom_xpos[3 * g + 2]);
+    const Eigen::Vector3d z(R[2], R[5], R[8]);
+    for (double sign : {-1.0, 1.0})
+      radius = std::max(radius, (c + sign * m->geom_size[3 * g + 1] * z - centre).norm() + m->geom_size[3 * g]);
+  }
+  std::vector<std::size_t> wheel;
+  for (std::size_t k = 0; k < s.per.primitives.size(); ++k)
+    if (s.label_of_primitive[k] == label) wheel.push_back(k);
+  ASSERT_EQ(wheel.size(), 1u) << "primitives on the wheel's points";
+  const geometry::Primitive& p = s.per.primitives[wheel[0]];
+  const geometry::Plane* plane = p.plane();
+  ASSERT_NE(plane, nullptr);
+  EXPECT_GT(std::abs(plane->normal.x()), std::cos(10 * M_PI / 180)) << "normal along the wheel's axis (x)";
+  EXPECT_GT(p.circularity, 0.9);
+  EXPECT_LT((p.box.center - centre).norm(), 0.03) << p.box.center.transpose();
+  EXPECT_NEAR(std::sqrt(p.frame.area / M_PI), radius, 0.03) << "circle of the hull's area";
+  // Off the wall (its face at x = 1.0) by more than 10 cm, on the wheel's front.
+  const double x = plane->offset / plane->normal.x();
+  EXPECT_LT(x, 0.9);
+  EXPECT_NEAR(x, centre.x(), 0.03);
+  std::printf("wheel plane: x %.3f, centre (%.3f %.3f %.3f), radius %.3f (true %.3f), circularity %.2f\n", x,
+              p.box.center.x(), p.box.center.y(), p.box.center.z(), std::sqrt(p.frame.area / M_PI), radius,
+              p.circularity);
 }
 
 }  // namespace

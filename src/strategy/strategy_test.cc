@@ -84,16 +84,16 @@ void ExpectValveConsistent(const Report& r, const std::string& joint) {
   }
 }
 
-// The bundled valve: perception finds no round primitive on the spoked wheel
-// (docs/STRATEGIES.md), so the strategy says so and turns nothing.
+// The bundled valve: the spoked wheel is perceived as one round plane (the
+// thin-planes pass, docs/PERCEPTION.md), Bi-Turn is detected on it and the
+// strategy turns the wheel by bi-turn alone, from poses of the belief.
 TEST(StrategyTest, ValveOnlyActsOnBiTurnFromTheBelief) {
   const Report r = RunScenario("valve");
   ExpectValveConsistent(r, "valve_turn");
-  if (r.steps.empty()) {
-    EXPECT_FALSE(r.success);
-    EXPECT_NE(r.summary.find("Bi-Turn"), std::string::npos) << r.summary;
-    EXPECT_NEAR(r.joints.at("valve_turn"), 0, 1e-6);
-  }
+  EXPECT_TRUE(r.success) << r.summary;
+  ASSERT_FALSE(r.steps.empty()) << r.summary;
+  EXPECT_GE(std::fabs(r.joints.at("valve_turn")), M_PI / 2 - 0.1) << r.summary;
+  for (std::size_t i = 0; i < r.steps.size(); ++i) EXPECT_TRUE(Touches(r.steps[i], "valve_wheel")) << i;
 }
 
 // A solid hand wheel (a disc) is perceived as a round plane: Bi-Turn is

@@ -71,6 +71,17 @@ struct PrimitiveOptions {
   // ... and when one plane through its inliers has ≥ thin_plane_ratio × its
   // residual RMS (the curvature is seen, not a flat stretch fitted by a large radius).
   double thin_plane_ratio = 1.4;
+  // fit: thin parts in one plane (a hand wheel's rim and spokes, a grille)
+  // that the segmentation breaks into segments too small for a primitive: a
+  // RANSAC plane over a connected cluster of the points no primitive explains
+  // is kept when its connected inliers (≥ min_inliers) come from ≥
+  // thin_plane_parts segments at most 2 · thin_max_radius wide in the plane
+  // (holding half of the inliers or more), and at most half of them lie in or
+  // next to a cluster_tolerance cell of an explained point (boundary slivers
+  // between primitives do). The outer ring of its concave hull covers the
+  // assembly (a wheel's disc).
+  bool thin_planes = true;
+  int thin_plane_parts = 3;
   // Plane boundary polygon: the concave hull (PCL ConcaveHull, alpha
   // `hull_alpha`) of the projected inliers (SPEC §5); false: the convex hull.
   bool concave_boundary = true;
