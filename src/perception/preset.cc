@@ -168,6 +168,7 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Num("thin_plane_ratio", &p.thin_plane_ratio);
         r.Bool("thin_planes", &p.thin_planes);
         r.Int("thin_plane_parts", &p.thin_plane_parts);
+        r.Num("thin_plane_rim", &p.thin_plane_rim);
         r.Bool("concave_boundary", &p.concave_boundary);
         r.Num("hull_alpha", &p.hull_alpha);
         r.Uns("seed", &p.seed);
@@ -244,7 +245,8 @@ std::string PresetToJson(const PipelineOptions& o) {
                      {"thin_max_radius", q.thin_max_radius}, {"thin_band", q.thin_band},
                      {"thin_elongation", q.thin_elongation}, {"thin_noise_factor", q.thin_noise_factor},
                      {"thin_plane_ratio", q.thin_plane_ratio},
-                     {"thin_planes", q.thin_planes}, {"thin_plane_parts", q.thin_plane_parts}, {"concave_boundary", q.concave_boundary},
+                     {"thin_planes", q.thin_planes}, {"thin_plane_parts", q.thin_plane_parts},
+                     {"thin_plane_rim", q.thin_plane_rim}, {"concave_boundary", q.concave_boundary},
                      {"hull_alpha", q.hull_alpha}, {"seed", q.seed}};
   return j.dump(2) + "\n";
 }

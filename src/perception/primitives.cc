@@ -1100,6 +1100,25 @@ class NearExplained {
   std::unordered_set<long> cells_;
 };
 
+// Share of a plane's boundary (sampled every cm) within cluster_tolerance of
+// its inliers: ≈ 1 where the parts run all round (a wheel's rim), less where
+// the hull bridges an open side (two legs and the seat's edge between them).
+double RimShare(const Context& cx, const geometry::Plane& pl, const std::vector<int>& inliers) {
+  const double r2 = cx.o.cluster_tolerance * cx.o.cluster_tolerance;
+  std::size_t samples = 0, covered = 0;
+  for (std::size_t k = 0; k < pl.polygon.size(); ++k) {
+    const Vec3 a = pl.polygon[k], b = pl.polygon[(k + 1) % pl.polygon.size()];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
+    for (int t = 0; t < steps; ++t) {
+      const Vec3 q = a + (b - a) * (static_cast<double>(t) / steps);
+      ++samples;
+      for (int i : inliers)
+        if ((cx.f.points[i].cast<double>() - q).squaredNorm() <= r2) { ++covered; break; }
+    }
+  }
+  return samples ? static_cast<double>(covered) / static_cast<double>(samples) : 0;
+}
+
 void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<int>& lab, const Vec3& up,
                 std::vector<std::vector<geometry::Primitive>>* prims,
                 std::vector<std::vector<std::vector<int>>>* extra) {
@@ -1125,13 +1144,17 @@ void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<in
       if (static_cast<int>(f.inliers.size()) < cx.o.min_inliers) break;
       std::size_t touching = 0;
       for (int i : f.inliers) touching += near(i);
-      if (2 * touching > f.inliers.size() || !ThinParts(cx, seg, f)) continue;
+      // Parts in a plane that they span (a narrow column of parts fixes no
+      // plane: the thin cylinders' case), away from explained surfaces.
+      if (InPlaneWidth(cx, f.m.n, f.inliers) <= 2 * cx.o.thin_max_radius || 2 * touching > f.inliers.size() ||
+          !ThinParts(cx, seg, f))
+        continue;
       double ss = 0;
       for (int i : f.inliers) { const double e = Distance(f.m, cx.f.points[i].cast<double>()); ss += e * e; }
       f.rms = std::sqrt(ss / static_cast<double>(f.inliers.size()));
       f.segment = seg.segment[f.inliers[0]];
       geometry::Primitive p;
-      if (!ToPrimitive(cx, f, up, &p)) continue;
+      if (!ToPrimitive(cx, f, up, &p) || RimShare(cx, *p.plane(), f.inliers) < cx.o.thin_plane_rim) continue;
       const int group = lab[f.inliers[0]] >= 0 && lab[f.inliers[0]] < static_cast<int>(prims->size()) ? lab[f.inliers[0]] : 0;
       if (prims->empty()) { prims->emplace_back(); extra->emplace_back(); }
       (*prims)[group].push_back(std::move(p));

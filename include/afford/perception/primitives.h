@@ -78,10 +78,13 @@ struct PrimitiveOptions {
   // thin_plane_parts segments at most 2 · thin_max_radius wide in the plane
   // (holding half of the inliers or more), and at most half of them lie in or
   // next to a cluster_tolerance cell of an explained point (boundary slivers
-  // between primitives do). The outer ring of its concave hull covers the
-  // assembly (a wheel's disc).
+  // between primitives do), and ≥ thin_plane_rim of its boundary (the outer
+  // ring of its concave hull, which covers the assembly: a wheel's disc) lies
+  // within cluster_tolerance of them (the parts run all round: no hull
+  // bridging an open side, such as a chair's two front legs).
   bool thin_planes = true;
   int thin_plane_parts = 3;
+  double thin_plane_rim = 0.9;
   // Plane boundary polygon: the concave hull (PCL ConcaveHull, alpha
   // `hull_alpha`) of the projected inliers (SPEC §5); false: the convex hull.
   bool concave_boundary = true;
