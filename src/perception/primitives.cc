@@ -1054,12 +1054,8 @@ void ThinCylinders(const Context& cx, const Segmentation& seg, const Vec3& up,
 // A hand wheel (rim and spokes), a grille or a rack: thin parts in one plane
 // whose normals turn faster than the segmentation's smoothness, so that they
 // break into segments each too small for a primitive (min_inliers) and their
-// points stay unexplained. The points no primitive explains are split into
-// connected clusters (cluster_tolerance cells); in each, RANSAC planes are
-// peeled, and a plane whose connected inliers (≥ min_inliers) come from at
-// least thin_plane_parts segments becomes one plane primitive. Its boundary
-// is the outer ring of the concave hull: it covers the assembly's extent (a
-// wheel's disc), not only the parts.
+// points stay unexplained (docs/PERCEPTION.md, "Thin planar assemblies").
+
 // Whether plane f's inliers are thin parts: ≥ thin_plane_parts segments
 // whose inliers are at most 2 · thin_max_radius wide in the plane, holding
 // half of the inliers or more.
@@ -1119,6 +1115,28 @@ double RimShare(const Context& cx, const geometry::Plane& pl, const std::vector<
   return samples ? static_cast<double>(covered) / static_cast<double>(samples) : 0;
 }
 
+// Whether plane f (its largest connected part of inliers, ≥ min_inliers) is
+// a thin assembly: its parts span the plane (a narrow column of parts fixes
+// no plane: the thin cylinders' case), lie away from explained surfaces, are
+// thin (ThinParts) and run round the boundary of its hull; *p is the plane.
+bool AcceptThinPlane(const Context& cx, const Segmentation& seg, const NearExplained& near, const Vec3& up,
+                     Fitted* f, geometry::Primitive* p) {
+  std::size_t touching = 0;
+  for (int i : f->inliers) touching += near(i);
+  if (InPlaneWidth(cx, f->m.n, f->inliers) <= 2 * cx.o.thin_max_radius || 2 * touching > f->inliers.size() ||
+      !ThinParts(cx, seg, *f))
+    return false;
+  double ss = 0;
+  for (int i : f->inliers) { const double e = Distance(f->m, cx.f.points[i].cast<double>()); ss += e * e; }
+  f->rms = std::sqrt(ss / static_cast<double>(f->inliers.size()));
+  f->segment = seg.segment[f->inliers[0]];
+  return ToPrimitive(cx, *f, up, p) && RimShare(cx, *p->plane(), f->inliers) >= cx.o.thin_plane_rim;
+}
+
+// The points no primitive explains, in connected clusters (cluster_tolerance
+// cells); in each, up to four RANSAC planes are peeled, and each accepted one
+// becomes a plane primitive. Its boundary, the outer ring of the concave
+// hull, covers the assembly's extent (a wheel's disc), not only the parts.
 void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<int>& lab, const Vec3& up,
                 std::vector<std::vector<geometry::Primitive>>* prims,
                 std::vector<std::vector<std::vector<int>>>* extra) {
@@ -1142,20 +1160,10 @@ void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<in
       idx = Minus(idx, f.inliers);
       f.inliers = LargestCluster(cx, f.inliers);
       if (static_cast<int>(f.inliers.size()) < cx.o.min_inliers) break;
-      std::size_t touching = 0;
-      for (int i : f.inliers) touching += near(i);
-      // Parts in a plane that they span (a narrow column of parts fixes no
-      // plane: the thin cylinders' case), away from explained surfaces.
-      if (InPlaneWidth(cx, f.m.n, f.inliers) <= 2 * cx.o.thin_max_radius || 2 * touching > f.inliers.size() ||
-          !ThinParts(cx, seg, f))
-        continue;
-      double ss = 0;
-      for (int i : f.inliers) { const double e = Distance(f.m, cx.f.points[i].cast<double>()); ss += e * e; }
-      f.rms = std::sqrt(ss / static_cast<double>(f.inliers.size()));
-      f.segment = seg.segment[f.inliers[0]];
       geometry::Primitive p;
-      if (!ToPrimitive(cx, f, up, &p) || RimShare(cx, *p.plane(), f.inliers) < cx.o.thin_plane_rim) continue;
-      const int group = lab[f.inliers[0]] >= 0 && lab[f.inliers[0]] < static_cast<int>(prims->size()) ? lab[f.inliers[0]] : 0;
+      if (!AcceptThinPlane(cx, seg, near, up, &f, &p)) continue;
+      const int g = lab[f.inliers[0]];
+      const int group = g >= 0 && g < static_cast<int>(prims->size()) ? g : 0;
       if (prims->empty()) { prims->emplace_back(); extra->emplace_back(); }
       (*prims)[group].push_back(std::move(p));
       (*extra)[group].emplace_back();
