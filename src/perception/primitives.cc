@@ -1134,8 +1134,9 @@ bool AcceptThinPlane(const Context& cx, const Segmentation& seg, const NearExpla
 }
 
 // The points no primitive explains, in connected clusters (cluster_tolerance
-// cells); in each, up to four RANSAC planes are peeled, and each accepted one
-// becomes a plane primitive. Its boundary, the outer ring of the concave
+// cells): RANSAC planes are peeled off them, what each leaves is split into
+// clusters again (at most 64 planes), and each accepted one becomes a plane
+// primitive. Its boundary, the outer ring of the concave
 // hull, covers the assembly's extent (a wheel's disc), not only the parts.
 void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<int>& lab, const Vec3& up,
                 std::vector<std::vector<geometry::Primitive>>* prims,
@@ -1152,22 +1153,23 @@ void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<in
     if (!explained[i]) pool.push_back(static_cast<int>(i));
   const NearExplained near(cx, explained);
   std::mt19937 rng(cx.o.seed);
-  for (std::vector<int>& idx : Clusters(cx, pool)) {
-    for (int round = 0; round < 4 && static_cast<int>(idx.size()) >= cx.o.min_inliers; ++round) {
-      Fitted f;
-      if (!RansacPlane(cx, idx, &rng, &f)) break;
-      std::sort(f.inliers.begin(), f.inliers.end());
-      idx = Minus(idx, f.inliers);
-      f.inliers = LargestCluster(cx, f.inliers);
-      if (static_cast<int>(f.inliers.size()) < cx.o.min_inliers) break;
-      geometry::Primitive p;
-      if (!AcceptThinPlane(cx, seg, near, up, &f, &p)) continue;
-      const int g = lab[f.inliers[0]];
-      const int group = g >= 0 && g < static_cast<int>(prims->size()) ? g : 0;
-      if (prims->empty()) { prims->emplace_back(); extra->emplace_back(); }
-      (*prims)[group].push_back(std::move(p));
-      (*extra)[group].emplace_back();
-    }
+  std::vector<std::vector<int>> work = Clusters(cx, pool);
+  for (int peeled = 0; !work.empty() && peeled < 64; ++peeled) {
+    std::vector<int> idx = std::move(work.back());
+    work.pop_back();
+    if (static_cast<int>(idx.size()) < cx.o.min_inliers) { --peeled; continue; }
+    Fitted f;
+    if (!RansacPlane(cx, idx, &rng, &f)) continue;
+    std::sort(f.inliers.begin(), f.inliers.end());
+    for (auto& rest : Clusters(cx, Minus(idx, f.inliers))) work.push_back(std::move(rest));
+    f.inliers = LargestCluster(cx, f.inliers);
+    geometry::Primitive p;
+    if (static_cast<int>(f.inliers.size()) < cx.o.min_inliers || !AcceptThinPlane(cx, seg, near, up, &f, &p)) continue;
+    const int g = lab[f.inliers[0]];
+    const int group = g >= 0 && g < static_cast<int>(prims->size()) ? g : 0;
+    if (prims->empty()) { prims->emplace_back(); extra->emplace_back(); }
+    (*prims)[group].push_back(std::move(p));
+    (*extra)[group].emplace_back();
   }
 }
 
