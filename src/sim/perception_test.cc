@@ -2,9 +2,10 @@
 // thin cylinders): on the clear-path world it finds the floor with Support,
 // the pipe as a cylinder of its true radius, and the fixed box's faces as
 // planes; on the walkman world the horizontal pipe T1, in one head view and
-// in all head views registered. Primitives are matched to world bodies
-// through the frame's labels (majority of the input points each primitive
-// covers); expected radii and axes come from the world file's geoms.
+// in all head views registered; on the valve world the spoked wheel as one
+// round plane (issue 9, thin planar assemblies). Primitives are matched to
+// world bodies through the frame's labels (majority of the input points each
+// primitive covers); expected radii and axes come from the world file's geoms.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -156,7 +157,6 @@ TEST(SimPerceptionTest, ClearPathPipeRegisteredViews) {
   ExpectPipeCylinder(s, FindCylinder(s.world, "pipe_tube"));
 }
 
-
 // The bundled valve's spoked wheel (issue 9, thesis §7.3.1): rim capsules,
 // spokes and hub break into segments too small for a primitive in the
 // registered cloud; the thin-planes pass makes them one plane whose hull is
@@ -193,9 +193,11 @@ TEST(SimPerceptionTest, ValveSpokedWheelIsOneRoundPlane) {
   EXPECT_GT(p.circularity, 0.9);
   EXPECT_LT((p.box.center - centre).norm(), 0.03) << p.box.center.transpose();
   EXPECT_NEAR(std::sqrt(p.frame.area / M_PI), radius, 0.03) << "circle of the hull's area";
-  // Off the wall (its face at x = 1.0) by more than 10 cm, on the wheel's front.
+  // Off the wall's face by more than 10 cm, on the wheel's front.
+  const int wall = mj_name2id(m, mjOBJ_GEOM, "wall_slab");
+  ASSERT_GE(wall, 0);
   const double x = plane->offset / plane->normal.x();
-  EXPECT_LT(x, 0.9);
+  EXPECT_LT(x, s.world.data()->geom_xpos[3 * wall] - m->geom_size[3 * wall] - 0.1);
   EXPECT_NEAR(x, centre.x(), 0.03);
   std::printf("wheel plane: x %.3f, centre (%.3f %.3f %.3f), radius %.3f (true %.3f), circularity %.2f\n", x,
               p.box.center.x(), p.box.center.y(), p.box.center.z(), std::sqrt(p.frame.area / M_PI), radius,
