@@ -122,6 +122,10 @@ Result<PhaseSpec> ParsePhase(const json& o, const std::string& at, const Oac& oa
     if (key == "fingers") {
       if (!v.is_string() || (v != "open" && v != "palm")) return c.Err(field, "expected \"open\" or \"palm\"");
       ps.phase.fingers = v == "open";
+    } else if (key == "comply") {
+      if (!v.is_boolean() || ps.phase.type != sim::PhaseType::kMove)
+        return c.Err(field, "expected true or false, in a move phase");
+      ps.phase.comply = v.get<bool>();
     } else if (key == "hands") {
       if (!v.is_array()) return c.Err(field, "expected a list of hand indices");
       for (std::size_t k = 0; k < v.size(); ++k) {
@@ -156,8 +160,8 @@ Result<PhaseSpec> ParsePhase(const json& o, const std::string& at, const Oac& oa
       }
       if (key != "angle" && *dst < 0) return c.Err(field, "expected a number >= 0");
     } else {
-      return c.Err(field, "unknown phase field (have: phase, hands, fingers, direction, vector, distance, force, "
-                          "angle, duration, comment)");
+      return c.Err(field, "unknown phase field (have: phase, hands, fingers, direction, vector, comply, distance, "
+                          "force, angle, duration, comment)");
     }
   }
   if (ps.phase.direction == sim::Direction::kVector && ps.phase.vector.norm() == 0)

@@ -1,12 +1,15 @@
 // OAC proposals from the fused belief (proposals.h).
 #include "afford/oac/proposals.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
 
+#include "afford/geometry/polygon.h"
 #include "afford/sim/actions.h"
 #include "afford/sim/validate.h"
 
@@ -112,6 +115,60 @@ struct Filters {
   }
 };
 
+// The surfaces a bar may be mounted on: the plane primitives of the scene
+// parallel to cylinder c (within 10°) whose visible side faces the bar's
+// axis from at most `standoff` away and whose outline's convex hull holds
+// the axis' foot (the bar occludes the surface behind it, so the outline
+// may pass in front of the foot; none: a free bar, or not a cylinder).
+std::vector<const geometry::Plane*> MountsOf(const fusion::FusedScene& f, const geometry::Cylinder& c,
+                                             double standoff) {
+  std::vector<const geometry::Plane*> mounts;
+  for (std::size_t k = 0; k < f.primitive_count(); ++k) {
+    const geometry::Primitive& q = f.primitive(k);
+    const geometry::Plane* pl = q.plane();
+    if (!pl || std::fabs(pl->normal.dot(c.axis)) > std::sin(10 * M_PI / 180)) continue;
+    const double d = pl->normal.dot(c.point) - pl->offset;  // > 0: in front of the visible side
+    const Eigen::Vector3d foot = c.point - d * pl->normal - q.frame.origin;
+    if (d > 0 && d <= standoff &&
+        geometry::polygon::Contains(geometry::polygon::ConvexHull(q.frame.polygon),
+                                    {foot.dot(q.frame.e1), foot.dot(q.frame.e2)}))
+      mounts.push_back(pl);
+  }
+  return mounts;
+}
+
+// A grasp of a mounted bar comes square to its mount: pose X turned about
+// the bar's axis until its grasp direction z points into the mount (its
+// roll about z kept), so that the open fingers reach past the bar towards
+// the surface, not into it. Of several mounts, the one needing the least
+// turn, at most half the 90° between a 1–3 cm bar's 4 sampled approach
+// directions (a side panel beside the bar is no mount for a pose that faces
+// the front); X unchanged without one.
+RigidPose SquareToMount(const RigidPose& X, const geometry::Cylinder& c,
+                        const std::vector<const geometry::Plane*>& mounts) {
+  const Eigen::Vector3d a = c.axis.normalized();
+  const Eigen::Vector3d z = (X.R.col(2) - X.R.col(2).dot(a) * a).normalized();
+  double best = M_PI / 4 + 1e-6, turn = 0;
+  for (const geometry::Plane* m : mounts) {
+    const Eigen::Vector3d want = (-m->normal + m->normal.dot(a) * a).normalized();
+    const double angle = std::atan2(a.dot(z.cross(want)), z.dot(want));
+    if (std::fabs(angle) < best) best = std::fabs(angle), turn = angle;
+  }
+  if (turn == 0) return X;
+  const Eigen::Matrix3d Ra = Eigen::AngleAxisd(turn, a).toRotationMatrix();
+  RigidPose Y;
+  Y.R = Ra * X.R;
+  Y.t = c.point + Ra * (X.t - c.point);
+  return Y;
+}
+
+Eigen::Isometry3d Isometry(const RigidPose& X) {
+  Eigen::Isometry3d Y = Eigen::Isometry3d::Identity();
+  Y.linear() = X.R;
+  Y.translation() = X.t;
+  return Y;
+}
+
 // Observed points in the palm's approach path to pose X (0 without points).
 int ApproachObstacles(const fusion::FusedScene& f, std::size_t pi, const Eigen::Isometry3d& X,
                       const ProposalOptions& po) {
@@ -144,6 +201,11 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
     const bool fingers = o.Has(sim::PhaseType::kClose);
     const std::vector<Resolved> conds = Resolve(f, o);
     const std::vector<char> blocked = fingers ? FreeSpaceBlocked(log, p.id, s.size()) : std::vector<char>();
+    // A one-hand grasp of a bar on a surface within the forehand's length
+    // (β_F) behind it: poses squared to that surface.
+    const std::vector<const geometry::Plane*> mounts =
+        fingers && !o.bimanual && p.cylinder() ? MountsOf(f, *p.cylinder(), f.evaluator().robot().beta_F)
+                                               : std::vector<const geometry::Plane*>();
     for (const Candidate& c : cands) {
       std::string why;
       bool ok = true;
@@ -160,7 +222,9 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
       Proposal pr;
       pr.poses.push_back(c.i);
       if (c.pair) pr.poses.push_back(c.j);
-      for (auto k : pr.poses) pr.X.push_back(RigidPose::FromIsometry(s.Pose(k)));
+      for (auto k : pr.poses)
+        pr.X.push_back(mounts.empty() ? RigidPose::FromIsometry(s.Pose(k))
+                                      : SquareToMount(RigidPose::FromIsometry(s.Pose(k)), *p.cylinder(), mounts));
       if (reach) {
         pr.reach = c.pair ? reach->Check(pr.X[0], pr.X[1]) : reach->Check(pr.X[0]);
         if (!pr.reach.reachable) {
@@ -170,8 +234,8 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
       }
       if (static_cast<int>(g.proposals.size()) >= top_k) continue;  // counted, not kept
       // Last and only until top_k are found: a point query per candidate.
-      if (ApproachObstacles(f, pi, s.Pose(c.i), po) >= po.min_points ||
-          (c.pair && ApproachObstacles(f, pi, s.Pose(c.j), po) >= po.min_points)) {
+      if (ApproachObstacles(f, pi, Isometry(pr.X[0]), po) >= po.min_points ||
+          (c.pair && ApproachObstacles(f, pi, Isometry(pr.X[1]), po) >= po.min_points)) {
         fl.Remove(4, "observed points in the hand's approach path (it would collide on the way in)");
         continue;
       }
@@ -192,8 +256,8 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
 }  // namespace
 
 bool ApproachBlocked(const fusion::FusedScene& f, std::size_t pi, const Proposal& p, const ProposalOptions& o) {
-  for (std::size_t k : p.poses)
-    if (ApproachObstacles(f, pi, f.sampling(pi).Pose(k), o) >= o.min_points) return true;
+  for (const RigidPose& X : p.X)
+    if (ApproachObstacles(f, pi, Isometry(X), o) >= o.min_points) return true;
   return false;
 }
 

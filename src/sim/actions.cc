@@ -347,11 +347,11 @@ void TurnAxis(const geometry::Primitive& p, Eigen::Vector3d* axis, Eigen::Vector
 }
 
 Status ActionOptions::Validate() const {
-  const double v[] = {approach_speed, act_speed,   turn_speed, touch_force, reach_tolerance,
-                      close_time,     settle_time, max_time,   force_filter};
-  const char* n[] = {"approach_speed", "act_speed",   "turn_speed", "touch_force", "reach_tolerance",
-                     "close_time",     "settle_time", "max_time",   "force_filter"};
-  for (int k = 0; k < 9; ++k)
+  const double v[] = {approach_speed, act_speed,   turn_speed, touch_force,    reach_tolerance, close_time,
+                      settle_time,    max_time,    force_filter, comply_damping, comply_reaim};
+  const char* n[] = {"approach_speed", "act_speed",   "turn_speed",   "touch_force",    "reach_tolerance", "close_time",
+                     "settle_time",    "max_time",    "force_filter", "comply_damping", "comply_reaim"};
+  for (int k = 0; k < 11; ++k)
     if (!std::isfinite(v[k]) || v[k] <= 0) return Fail("action options: ", n[k], ": expected a positive number, got ", v[k]);
   return hands.Validate();
 }

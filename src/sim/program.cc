@@ -345,6 +345,40 @@ bool Interpreter::Guarded(const std::vector<int>& hands, const std::function<Rig
   return true;
 }
 
+// The targets of a compliant move (Phase::comply), one hand's state: each
+// step the target advances along its direction d by the path's increment
+// and yields across d with the wrist force (admittance: force /
+// comply_damping); d is the direction of the hand's own measured motion
+// over its last comply_reaim, as a rope towing a point that trails the hand
+// by that length (a door's handle swings on its arc; a drawer's runs
+// straight, and d stays). The hand turns with d, as the part it holds does.
+struct Compliant {
+  RigidPose from, T;
+  Eigen::Vector3d d0, d, last, trail;
+  double s = 0, path = 0;  // path fraction commanded; hand path travelled (m)
+  void Begin(const RigidPose& X, const Eigen::Vector3d& dir, const Eigen::Vector3d& hand) {
+    from = T = X;
+    d0 = d = dir;
+    last = trail = hand;
+  }
+  const RigidPose& Next(double s_now, double distance, const Eigen::Vector3d& hand, const Eigen::Vector3d& force,
+                        double dt, const ActionOptions& o) {
+    const double ds = (s_now - s) * distance;
+    s = s_now;
+    path += (hand - last).norm();
+    last = hand;
+    if (ds <= 0) return T;  // settling
+    const Eigen::Vector3d rope = hand - trail;
+    if (rope.norm() >= o.comply_reaim) {
+      trail = hand - o.comply_reaim * rope.normalized();
+      if (rope.normalized().dot(d0) > 0) d = rope.normalized();  // never back against the move
+    }
+    T.t += ds * d + dt / o.comply_damping * (force - force.dot(d) * d);
+    T.R = Eigen::Quaterniond::FromTwoVectors(d0, d).toRotationMatrix() * from.R;
+    return T;
+  }
+};
+
 bool Interpreter::MoveAlong(const Phase& p, const std::vector<int>& hands) {
   const std::vector<RigidPose> from = Targets(hands);
   std::vector<Eigen::Vector3d> dir(2);
@@ -353,19 +387,29 @@ bool Interpreter::MoveAlong(const Phase& p, const std::vector<int>& hands) {
   const Eigen::Vector3d d0 = dir[static_cast<std::size_t>(i0)];
   Tracker tr;
   if (target_ >= 0) tr.Begin(w_, target_, h_->Pose(i0).t);
-  auto hand = [&] { return 100 * (h_->Pose(i0).t - from[static_cast<std::size_t>(i0)].t).dot(d0); };
+  std::vector<Compliant> cm(2);
+  const double dt = w_->model()->opt.timestep;
+  for (int i : hands) cm[static_cast<std::size_t>(i)].Begin(from[static_cast<std::size_t>(i)], dir[static_cast<std::size_t>(i)], h_->Pose(i).t);
+  // Progress: along the direction, or (complying) along the hand's path.
+  auto hand = [&] {
+    const auto u = static_cast<std::size_t>(i0);
+    return 100 * (p.comply ? cm[u].path : (h_->Pose(i0).t - from[u].t).dot(d0));
+  };
   const bool ok = Guarded(
       hands,
       [&](int i, double s) {
-        RigidPose T = from[static_cast<std::size_t>(i)];
-        T.t += s * p.distance * dir[static_cast<std::size_t>(i)];
+        const auto u = static_cast<std::size_t>(i);
+        if (p.comply) return cm[u].Next(s, p.distance, h_->Pose(i).t, m_.Force(i), dt, opt_);
+        RigidPose T = from[u];
+        T.t += s * p.distance * dir[u];
         return T;
       },
       p.distance / opt_.act_speed, p.force, hand, "cm");
   if (m_.aborted()) return false;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s moved %s along %s (hand %.1f cm), wrist force %.0f N",
-                target_ < 0 ? "nothing" : Target().c_str(), Cm(target_ < 0 ? 0 : tr.Delta().dot(d0)).c_str(),
+  const double moved = target_ < 0 ? 0 : p.comply ? tr.Delta().norm() : tr.Delta().dot(d0);
+  std::snprintf(buf, sizeof buf, "%s moved %s %s %s (hand %.1f cm), wrist force %.0f N",
+                target_ < 0 ? "nothing" : Target().c_str(), Cm(moved).c_str(), p.comply ? "complying, from" : "along",
                 std::string(ToString(p.direction)).c_str(), hand(), m_.Force(i0).norm());
   return Finish(ok, buf);
 }

@@ -186,6 +186,49 @@ TEST_F(ProgramTest, KitchenDrawerPulledOpenByItsHandle) {
   EXPECT_EQ(std::find(moved.begin(), moved.end(), "drawer_02"), moved.end());
 }
 
+// A cupboard door's handle swings on the door's arc: a straight pull drags
+// the bar across the fingers until it slips out; a compliant move
+// (Phase::comply) yields across its direction and re-aims along the hand's
+// own motion, and the door opens. Both hinge sides (upper_door_10 opens
+// anticlockwise, upper_door_11 clockwise), and the drawer's straight run.
+TEST_F(ProgramTest, CompliantPullFollowsTheDoorsArc) {
+  LoadBundled("kitchen");
+  const mjModel* m = world_->model();
+  // Palm square to the door front (+x) on the bar's front, fingers closing
+  // along y across the vertical bar (or along z across a drawer's).
+  auto pull = [&](const std::string& part, bool comply) {
+    const int handle = world_->BodyId(part + "_handle");
+    int bar = -1;
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_bodyid[g] == handle && m->geom_type[g] == mjGEOM_CAPSULE) bar = g;
+    EXPECT_GE(bar, 0);
+    if (bar < 0) return ProgramResult{};
+    const Eigen::Vector3d c(world_->data()->geom_xpos + 3 * bar);
+    const bool vertical = std::fabs(world_->data()->geom_xmat[9 * bar + 8]) > 0.9;  // capsule axis = its z
+    ProgramRequest q;
+    q.poses = {PoseAt(c - m->geom_size[3 * bar] * X_, X_, vertical ? Y_ : Z_)};
+    Phase move = Move(Direction::kBack, 0.25, 80);
+    move.comply = comply;
+    q.phases = {Approach(true), Make(PhaseType::kClose), move, Make(PhaseType::kRelease), Make(PhaseType::kRetreat)};
+    q.keep_effect = false;
+    std::printf("%s, %s:\n", part.c_str(), comply ? "compliant" : "straight");
+    return Run(q);
+  };
+  const ProgramResult straight = pull("upper_door_10", false);
+  EXPECT_FALSE(straight.completed);
+  EXPECT_LT(straight.displacement, 0.125) << "half the pull";
+  for (const char* door : {"upper_door_10", "upper_door_11"}) {
+    const ProgramResult r = pull(door, true);
+    EXPECT_TRUE(r.completed) << door << ": " << r.reason;
+    EXPECT_EQ(r.target, std::string(door) + "_handle");
+    EXPECT_GE(r.displacement, 0.125) << door;  // pull-open's M: half the 25 cm pull
+    EXPECT_GE(r.joint, 0.5) << door << ": the door turned (rad)";
+  }
+  const ProgramResult drawer = pull("drawer_03", true);
+  EXPECT_TRUE(drawer.completed) << drawer.reason;
+  EXPECT_GE(drawer.joint, 0.2);  // m: it runs straight, the compliant pull with it
+}
+
 TEST_F(ProgramTest, ValveTurnedWithTwoHandsOnTheRim) {
   LoadBundled("valve");
   const int wheel = world_->BodyId("valve_wheel");

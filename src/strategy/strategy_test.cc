@@ -203,21 +203,29 @@ TEST(StrategyTest, ClearPathRefutesTheFixedBoxAndPushesTheChair) {
   }
 }
 
-// The kitchen: pull-open only on what the belief offers, and a drawer is
-// pulled open on a handle perceived in the organized centre view (a cupboard
-// door is not: a straight pull loses a handle that swings on an arc,
-// docs/STRATEGIES.md).
-TEST(StrategyTest, KitchenPullsOpenADrawerFromTheBelief) {
+// The kitchen: pull-open only on what the belief offers; a drawer is pulled
+// open on a handle perceived in the organized centre view, and a cupboard
+// door on one perceived in the upper view (the compliant pull follows the
+// door's arc, docs/ACTIONS.md; docs/STRATEGIES.md).
+TEST(StrategyTest, KitchenPullsOpenADrawerAndACupboardDoorFromTheBelief) {
   const Report r = RunScenario("kitchen");
-  double drawer = 0;
-  for (const auto& [name, v] : r.joints)
+  EXPECT_TRUE(r.success) << r.summary;
+  double drawer = 0, door = 0;  // m, rad
+  for (const auto& [name, v] : r.joints) {
     if (name.rfind("drawer_", 0) == 0) drawer = std::max(drawer, std::fabs(v));
+    if (name.find("door_") != std::string::npos) door = std::max(door, std::fabs(v));
+  }
   for (const auto& s : r.steps) EXPECT_EQ(s.oac, "pull-open");
   EXPECT_GE(drawer, 0.1) << r.summary;  // open by at least 10 cm
-  bool handle = false;
+  EXPECT_GE(door, 0.4) << r.summary;    // swung by at least 23°
+  bool drawer_ok = false, door_ok = false;  // a successful pull-open on each kind of handle
   for (const auto& s : r.steps)
-    for (const auto& b : s.bodies) handle |= s.outcome == "success" && b.rfind("drawer_", 0) == 0;
-  EXPECT_TRUE(handle) << r.summary;
+    for (const auto& b : s.bodies) {
+      drawer_ok |= s.outcome == "success" && b.rfind("drawer_", 0) == 0;
+      door_ok |= s.outcome == "success" && b.find("door_") != std::string::npos;
+    }
+  EXPECT_TRUE(drawer_ok) << r.summary;
+  EXPECT_TRUE(door_ok) << r.summary;
 }
 
 // WALK-MAN: remove on the closest removable primitives, the valve only from a

@@ -121,6 +121,11 @@ struct ActionOptions {
   double force_filter = 0.01;   // s, time constant of the wrist force low-pass
   double settle_time = 0.05;    // s of holding after a motion
   double max_time = 5.0;        // s of simulated time per action
+  // A compliant move (Phase::comply): the hand yields across its direction
+  // at wrist force / comply_damping (m/s per N), and re-aims along its own
+  // measured motion over the last comply_reaim (m).
+  double comply_damping = 1000;  // N·s/m
+  double comply_reaim = 0.03;    // m
   HandOptions hands;
   // Emergency stop (borrowed, may be null): checked after every physics
   // step; once true the action or program ends at once, inconclusive, with

@@ -94,6 +94,11 @@ struct Phase {
   double duration = 0;             // hold (s)
   Direction direction = Direction::kGrasp;  // move
   Eigen::Vector3d vector = Eigen::Vector3d::Zero();  // move with Direction::kVector (W, unit)
+  // move: yield to a constraint on the moved part (a door on its hinge):
+  // the hand complies across its direction with the wrist force and re-aims
+  // along its own measured motion, turning with it (ActionOptions::comply_*);
+  // `distance` is then the length of the path travelled.
+  bool comply = false;
 };
 
 struct ProgramRequest {
