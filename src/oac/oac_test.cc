@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -253,6 +254,57 @@ TEST(OacProposals, ObservedPointsInTheApproachPathRemovePoses) {
   auto self = Propose(f, {}, *lib, nullptr, po);
   ASSERT_TRUE(self.ok());
   EXPECT_EQ(front(self->front()), front(before->front()));
+}
+
+// A vertical bar 4.5 cm before a door panel (a handle) and the same bar free
+// standing: the handle's grasp poses that face the panel within 45° come
+// square to it (z into the panel, on the bar's surface), the others and the
+// free bar's stay as sampled.
+TEST(OacProposals, GraspsOfABarOnASurfaceComeSquareToIt) {
+  // The panel faces n = (−cos 20°, −sin 20°, 0), off the world axes (so that
+  // no sampled approach direction is square to it by chance).
+  constexpr const char* kHandle = R"({"schema": "afford.primitives/1", "up": [0, 0, 1], "primitives": [
+    {"id": 1, "type": "plane", "normal": [-0.9397, -0.3420, 0], "thickness": 0.018,
+     "polygon": [[1.1026, -0.2819, 0.6], [0.8974, 0.2819, 0.6], [0.8974, 0.2819, 1.4], [1.1026, -0.2819, 1.4]]},
+    {"id": 2, "type": "cylinder", "point": [0.92351, 0.07858, 1.0], "axis": [0, 0, 1], "radius": 0.012, "length": 0.3},
+    {"id": 3, "type": "cylinder", "point": [0.27371, 1.86401, 1.0], "axis": [0, 0, 1], "radius": 0.012, "length": 0.3}]})";
+  const Eigen::Vector3d into(0.9397, 0.3420, 0);  // −n
+  auto scene = io::ParsePrimitives(kHandle, "handle.json");
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  auto f = fusion::FusedScene::Create(H(), *hierarchy::LoadEmbodiment("armar3"), scene->primitives, {});
+  ASSERT_TRUE(f.ok()) << f.message();
+  f->Refresh();
+  auto lib = Library::Load(H());
+  ProposalOptions po;
+  po.oacs = {"prismatic-grasp"};
+  po.top_k = 1 << 20;
+  auto groups = Propose(*f, {}, *lib, nullptr, po);
+  ASSERT_TRUE(groups.ok()) << groups.message();
+  std::size_t square = 0, other = 0;
+  for (const auto& g : *groups) {
+    if (g.primitive_id == 1) continue;
+    const std::size_t pi = static_cast<std::size_t>(f->PrimitiveIndex(g.primitive_id));
+    const geometry::Cylinder& c = *f->primitive(pi).cylinder();
+    ASSERT_FALSE(g.proposals.empty()) << g.primitive_id;
+    for (const auto& p : g.proposals) {
+      const sim::RigidPose& X = p.X[0];
+      const Eigen::Isometry3d S = f->sampling(pi).Pose(p.poses[0]);
+      const Eigen::Vector3d r = X.t - c.point;  // the pose stays on the bar's surface
+      EXPECT_NEAR((r - r.dot(c.axis) * c.axis).norm(), c.radius, 1e-4);
+      const double facing = X.R.col(2).dot(into.normalized());
+      if (g.primitive_id == 3 || facing < std::cos(M_PI / 4)) {  // as sampled
+        EXPECT_LT((X.t - S.translation()).norm(), 1e-5);
+        EXPECT_LT((X.R - S.linear()).norm(), 1e-4);
+        ++other;
+      } else {  // square to the panel, the roll about z kept: x still along the bar
+        EXPECT_GT(facing, std::cos(M_PI / 180)) << "pose " << p.poses[0];
+        EXPECT_NEAR(std::fabs(X.R.col(0).dot(c.axis)), std::fabs(S.linear().col(0).dot(c.axis)), 1e-4);
+        ++square;
+      }
+    }
+  }
+  EXPECT_GT(square, 0u);
+  EXPECT_GT(other, 0u);
 }
 
 TEST(OacPddl, DomainAndProblemFollowTheLibraryAndTheBelief) {
