@@ -98,6 +98,14 @@ TEST(OacLibrary, BadFilesAreOneLineErrorsNamingTheField) {
   j = PushAway();
   j["program"][0]["hands"] = {1};
   EXPECT_NE(Parse(j).find("hand 1 in a unimanual OAC"), std::string::npos);
+  j = PushAway();
+  j["program"][0]["comply"] = true;  // the approach
+  EXPECT_EQ(Parse(j), "x.json: program[0].comply: expected true or false, in a move phase");
+  j = PushAway();
+  j["program"][1]["comply"] = "yes";
+  EXPECT_EQ(Parse(j), "x.json: program[1].comply: expected true or false, in a move phase");
+  j["program"][1]["comply"] = true;
+  EXPECT_EQ(Parse(j), "");
   EXPECT_EQ(ParseOac("{", "x.json", H()).message(), "x.json: not valid JSON");
   j = PushAway();
   j["colour"] = "red";

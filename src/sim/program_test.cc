@@ -96,6 +96,14 @@ class ProgramTest : public ::testing::Test {
     std::printf("  %s (%d steps, %.1f ms)\n", r->completed ? "completed" : r->reason.c_str(), r->steps, r->wall_ms);
     return *r;
   }
+  // The capsule (bar) geom of a kitchen handle body, −1 none.
+  int Bar(const std::string& handle) const {
+    const mjModel* m = world_->model();
+    const int body = world_->BodyId(handle);
+    for (int g = 0; g < m->ngeom; ++g)
+      if (body >= 0 && m->geom_bodyid[g] == body && m->geom_type[g] == mjGEOM_CAPSULE) return g;
+    return -1;
+  }
   std::unique_ptr<World> world_;
   std::unique_ptr<ProgramRunner> runner_;
 };
@@ -162,12 +170,8 @@ TEST_F(ProgramTest, KitchenDrawerPulledOpenByItsHandle) {
   // drawer_03: its handle bar (capsule r 1.2 cm along y) sits 5.4 cm before
   // the drawer front; the palm comes from the robot (+x), the fingers close
   // along world z across the bar.
-  const int handle = world_->BodyId("drawer_03_handle");
-  ASSERT_GE(handle, 0);
   const mjModel* m = world_->model();
-  int bar = -1;
-  for (int g = 0; g < m->ngeom; ++g)
-    if (m->geom_bodyid[g] == handle && m->geom_type[g] == mjGEOM_CAPSULE) bar = g;
+  const int bar = Bar("drawer_03_handle");
   ASSERT_GE(bar, 0);
   const Eigen::Vector3d c(world_->data()->geom_xpos + 3 * bar);
   const double radius = m->geom_size[3 * bar];
@@ -197,10 +201,7 @@ TEST_F(ProgramTest, CompliantPullFollowsTheDoorsArc) {
   // Palm square to the door front (+x) on the bar's front, fingers closing
   // along y across the vertical bar (or along z across a drawer's).
   auto pull = [&](const std::string& part, bool comply) {
-    const int handle = world_->BodyId(part + "_handle");
-    int bar = -1;
-    for (int g = 0; g < m->ngeom; ++g)
-      if (m->geom_bodyid[g] == handle && m->geom_type[g] == mjGEOM_CAPSULE) bar = g;
+    const int bar = Bar(part + "_handle");
     EXPECT_GE(bar, 0);
     if (bar < 0) return ProgramResult{};
     const Eigen::Vector3d c(world_->data()->geom_xpos + 3 * bar);
