@@ -275,7 +275,8 @@ TEST(OacProposals, GraspsOfABarOnASurfaceComeSquareToIt) {
     {"id": 1, "type": "plane", "normal": [-0.9397, -0.3420, 0], "thickness": 0.018,
      "polygon": [[1.1026, -0.2819, 0.6], [0.8974, 0.2819, 0.6], [0.8974, 0.2819, 1.4], [1.1026, -0.2819, 1.4]]},
     {"id": 2, "type": "cylinder", "point": [0.92351, 0.07858, 1.0], "axis": [0, 0, 1], "radius": 0.012, "length": 0.3},
-    {"id": 3, "type": "cylinder", "point": [0.27371, 1.86401, 1.0], "axis": [0, 0, 1], "radius": 0.012, "length": 0.3}]})";
+    {"id": 3, "type": "cylinder", "point": [0.27371, 1.86401, 1.0], "axis": [0, 0, 1], "radius": 0.012,
+     "length": 0.3}]})";
   const Eigen::Vector3d into(0.9397, 0.3420, 0);  // −n
   auto scene = io::ParsePrimitives(kHandle, "handle.json");
   ASSERT_TRUE(scene.ok()) << scene.message();

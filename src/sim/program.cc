@@ -389,7 +389,10 @@ bool Interpreter::MoveAlong(const Phase& p, const std::vector<int>& hands) {
   if (target_ >= 0) tr.Begin(w_, target_, h_->Pose(i0).t);
   std::vector<Compliant> cm(2);
   const double dt = w_->model()->opt.timestep;
-  for (int i : hands) cm[static_cast<std::size_t>(i)].Begin(from[static_cast<std::size_t>(i)], dir[static_cast<std::size_t>(i)], h_->Pose(i).t);
+  for (int i : hands) {
+    const auto u = static_cast<std::size_t>(i);
+    cm[u].Begin(from[u], dir[u], h_->Pose(i).t);
+  }
   // Progress: along the direction, or (complying) along the hand's path.
   auto hand = [&] {
     const auto u = static_cast<std::size_t>(i0);
