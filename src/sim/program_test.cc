@@ -96,6 +96,14 @@ class ProgramTest : public ::testing::Test {
     std::printf("  %s (%d steps, %.1f ms)\n", r->completed ? "completed" : r->reason.c_str(), r->steps, r->wall_ms);
     return *r;
   }
+  // The capsule (bar) geom of a kitchen handle body, −1 none.
+  int Bar(const std::string& handle) const {
+    const mjModel* m = world_->model();
+    const int body = world_->BodyId(handle);
+    for (int g = 0; g < m->ngeom; ++g)
+      if (body >= 0 && m->geom_bodyid[g] == body && m->geom_type[g] == mjGEOM_CAPSULE) return g;
+    return -1;
+  }
   std::unique_ptr<World> world_;
   std::unique_ptr<ProgramRunner> runner_;
 };
@@ -162,12 +170,8 @@ TEST_F(ProgramTest, KitchenDrawerPulledOpenByItsHandle) {
   // drawer_03: its handle bar (capsule r 1.2 cm along y) sits 5.4 cm before
   // the drawer front; the palm comes from the robot (+x), the fingers close
   // along world z across the bar.
-  const int handle = world_->BodyId("drawer_03_handle");
-  ASSERT_GE(handle, 0);
   const mjModel* m = world_->model();
-  int bar = -1;
-  for (int g = 0; g < m->ngeom; ++g)
-    if (m->geom_bodyid[g] == handle && m->geom_type[g] == mjGEOM_CAPSULE) bar = g;
+  const int bar = Bar("drawer_03_handle");
   ASSERT_GE(bar, 0);
   const Eigen::Vector3d c(world_->data()->geom_xpos + 3 * bar);
   const double radius = m->geom_size[3 * bar];
@@ -184,6 +188,46 @@ TEST_F(ProgramTest, KitchenDrawerPulledOpenByItsHandle) {
   const std::vector<std::string>& moved = r.moved;
   EXPECT_NE(std::find(moved.begin(), moved.end(), "drawer_03"), moved.end());
   EXPECT_EQ(std::find(moved.begin(), moved.end(), "drawer_02"), moved.end());
+}
+
+// A cupboard door's handle swings on the door's arc: a straight pull drags
+// the bar across the fingers until it slips out; a compliant move
+// (Phase::comply) yields across its direction and re-aims along the hand's
+// own motion, and the door opens. Both hinge sides (upper_door_10 opens
+// anticlockwise, upper_door_11 clockwise), and the drawer's straight run.
+TEST_F(ProgramTest, CompliantPullFollowsTheDoorsArc) {
+  LoadBundled("kitchen");
+  const mjModel* m = world_->model();
+  // Palm square to the door front (+x) on the bar's front, fingers closing
+  // along y across the vertical bar (or along z across a drawer's).
+  auto pull = [&](const std::string& part, bool comply) {
+    const int bar = Bar(part + "_handle");
+    EXPECT_GE(bar, 0);
+    if (bar < 0) return ProgramResult{};
+    const Eigen::Vector3d c(world_->data()->geom_xpos + 3 * bar);
+    const bool vertical = std::fabs(world_->data()->geom_xmat[9 * bar + 8]) > 0.9;  // capsule axis = its z
+    ProgramRequest q;
+    q.poses = {PoseAt(c - m->geom_size[3 * bar] * X_, X_, vertical ? Y_ : Z_)};
+    Phase move = Move(Direction::kBack, 0.25, 80);
+    move.comply = comply;
+    q.phases = {Approach(true), Make(PhaseType::kClose), move, Make(PhaseType::kRelease), Make(PhaseType::kRetreat)};
+    q.keep_effect = false;
+    std::printf("%s, %s:\n", part.c_str(), comply ? "compliant" : "straight");
+    return Run(q);
+  };
+  const ProgramResult straight = pull("upper_door_10", false);
+  EXPECT_FALSE(straight.completed);
+  EXPECT_LT(straight.displacement, 0.125) << "half the pull";
+  for (const char* door : {"upper_door_10", "upper_door_11"}) {
+    const ProgramResult r = pull(door, true);
+    EXPECT_TRUE(r.completed) << door << ": " << r.reason;
+    EXPECT_EQ(r.target, std::string(door) + "_handle");
+    EXPECT_GE(r.displacement, 0.125) << door;  // pull-open's M: half the 25 cm pull
+    EXPECT_GE(r.joint, 0.5) << door << ": the door turned (rad)";
+  }
+  const ProgramResult drawer = pull("drawer_03", true);
+  EXPECT_TRUE(drawer.completed) << drawer.reason;
+  EXPECT_GE(drawer.joint, 0.2);  // m: it runs straight, the compliant pull with it
 }
 
 TEST_F(ProgramTest, ValveTurnedWithTwoHandsOnTheRim) {
