@@ -211,6 +211,17 @@ async function mainRun(browser, url) {
   await page.click(tid('stop'));
   await page.waitForFunction((s) => document.querySelector(s).textContent === 'stopped', tid('exec-status'), { timeout: 10000 }).catch(() => {});
   check('STOP is acknowledged (stopped)', (await page.locator(tid('exec-status')).innerText()) === 'stopped');
+  // A: continuous perception — scenes keep coming while the box is ticked.
+  const before = await page.evaluate(() => window.afford.state.scene?.scene ?? 0);
+  await page.check(tid('pipeline-continuous'));
+  await page.click(tid('pipeline-run'));
+  await page.waitForFunction((s) => (window.afford.state.scene?.scene ?? 0) >= s + 2, before, { timeout: TIMEOUT }).catch(() => {});
+  await page.uncheck(tid('pipeline-continuous'));
+  const during = await page.evaluate(() => window.afford.state.scene?.scene ?? 0);
+  await page.waitForTimeout(process.env.PILOT_URL ? 8000 : 500);  // the request in flight comes back, and no other
+  const after = await page.evaluate(() => window.afford.state.scene?.scene ?? 0);
+  check('A: continuous keeps perceiving until unticked', during >= before + 2 && after <= during + 1,
+    `scenes ${before} -> ${during} (ticked) -> ${after} (unticked)`);
   // A second page asking to view: a viewer while this one is in control.
   const viewer = await browser.newPage({ viewport: VIEWPORT });
   await viewer.goto(`${url}${url.includes('?') ? '&' : '?'}role=viewer`);

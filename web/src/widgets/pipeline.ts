@@ -1,7 +1,7 @@
 // Widget A — pipeline control (thesis Fig. 6.5): source, view, crop box,
 // segmentation preset, one-shot or continuous, and per stage the capture
 // time of the frame that last passed it and its time in ms.
-import type { Context } from '../context';
+import { inControl, type Context } from '../context';
 import { byTestId, fmt, h, numberInput, timeOfDay } from '../dom';
 import type { Crop, Vec3 } from '../protocol';
 
@@ -24,7 +24,11 @@ export function pipelineWidget(ctx: Context): void {
   const summary = h('div', { class: 'muted', testid: 'pipeline-summary' }, 'no scene yet');
 
   source.addEventListener('change', () => { file.disabled = source.value !== 'file'; });
-  run.addEventListener('click', () => {
+  // Continuous: the page asks again as soon as its last scene is in, while the
+  // box is ticked, this page is in control and no OAC runs. Each scene is new
+  // (its selection too): continuous is for watching; untick it to act.
+  let pending = false;
+  const send = (): void => {
     const crop: Crop | undefined = cropOn.checked
       ? { min: cropMin.map((e) => Number(e.value)) as Vec3, max: cropMax.map((e) => Number(e.value)) as Vec3 }
       : undefined;
@@ -34,7 +38,9 @@ export function pipelineWidget(ctx: Context): void {
     ctx.log(`pipeline: ${src}${view.value ? ` ${view.value}` : ''}, preset ${preset.value || 'default'}` +
       `${crop ? ', cropped' : ''}${continuous.checked ? ', continuous' : ', one shot'}`);
     summary.textContent = 'running…';
-  });
+    pending = true;
+  };
+  run.addEventListener('click', send);
 
   root.append(
     h('div', { class: 'form' },
@@ -62,5 +68,8 @@ export function pipelineWidget(ctx: Context): void {
     stages.replaceChildren(...s.stages.map((st) => h('tr', { testid: `stage-${st.name}` },
       h('td', {}, st.name), h('td', {}, timeOfDay(st.captured)), h('td', { class: 'r' }, fmt(st.ms, 1)))));
     summary.textContent = `scene ${s.scene}: ${s.primitives.length} primitives, captured ${timeOfDay(s.captured)}`;
+    if (!pending) return;
+    pending = false;
+    if (continuous.checked && inControl(ctx.state) && !ctx.state.running) send();
   });
 }
