@@ -345,16 +345,17 @@ Result<Json> Service::Cloud(const Json& m) {
   if (!stage) return stage.error();
   if (std::find(std::begin(kStages), std::end(kStages), *stage) == std::end(kStages))
     return Fail("cloud.stage: expected captured, transformed, filtered, segmented or labelled");
-  // The session keeps the registered cloud (W) of the latest scene; every
-  // stage is sent from it, segmented / labelled with the primitive ids of
-  // their inliers.
+  // The session keeps the cloud (W) the latest scene's perception received
+  // (registered, cropped); captured, transformed and filtered are sent from
+  // it as they are, segmented labelled by segment (S2), labelled by the
+  // primitive (its id) that explains each point (S3), −1 for none.
   const strategy::PerceivedScene& s = session_->scene();
   std::vector<int> labels;
-  if (*stage == "segmented" || *stage == "labelled") {
-    labels.assign(s.cloud.size(), -1);
-    for (const auto& p : s.primitives)
-      for (int i : p.inliers)
-        if (i >= 0 && static_cast<std::size_t>(i) < labels.size()) labels[static_cast<std::size_t>(i)] = p.id;
+  if (*stage == "segmented") labels = s.segment_of_point;
+  if (*stage == "labelled") {
+    labels = s.primitive_of_point;
+    for (int& l : labels)
+      l = l >= 0 && static_cast<std::size_t>(l) < s.primitives.size() ? s.primitives[static_cast<std::size_t>(l)].id : -1;
   }
   Json j = internal::CloudJson(s.cloud, labels);
   j["type"] = "cloud";

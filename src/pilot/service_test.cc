@@ -292,6 +292,15 @@ TEST(ServiceTest, PayloadsAfterAChoice) {
   const Json c = Send1(*s, in, {{"type", "cloud"}, {"stage", "labelled"}});
   ASSERT_EQ(c["type"], "cloud");
   EXPECT_GT(c["count"].get<std::size_t>(), 1000u);
+  // Segments (S2) and primitives (S3) label the same points differently; the
+  // captured cloud has no labels.
+  const Json seg = Send1(*s, in, {{"type", "cloud"}, {"stage", "segmented"}});
+  const Json cap = Send1(*s, in, {{"type", "cloud"}, {"stage", "captured"}});
+  ASSERT_TRUE(c.contains("labels") && seg.contains("labels"));
+  EXPECT_EQ(seg["count"], c["count"]);
+  EXPECT_NE(seg["labels"], c["labels"]);
+  EXPECT_FALSE(cap.contains("labels"));
+  EXPECT_EQ(cap["count"], c["count"]);
   const Json im = Send1(*s, in, {{"type", "image"}});
   ASSERT_EQ(im["type"], "image") << im.dump().substr(0, 200);
   EXPECT_EQ(im["png"].get<std::string>().rfind("iVBORw0KGgo", 0), 0u);  // the PNG signature

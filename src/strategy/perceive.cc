@@ -94,6 +94,8 @@ Result<PerceivedScene> PerceiveIntoMemory(const sim::World& world, const std::st
   if (!per) return Fail(world.name(), ": perception: ", per.message());
   ps.primitives = std::move(per->primitives);
   ps.stages = per->times;
+  ps.segment_of_point = std::move(per->segment_of_point);
+  ps.primitive_of_point = std::move(per->primitive_of_point);
   ps.perception_ms = Ms(t0);
 
   t0 = Clock::now();

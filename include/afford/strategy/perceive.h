@@ -57,6 +57,8 @@ struct PerceivedScene {
   double perception_ms = 0;  // capture, registration, segmentation, primitives
   double capture_ms = 0;     // of which: the head views captured and registered (or the file read)
   perception::StageTimes stages;  // of which: preprocess (filter), segmentation, primitives
+  std::vector<int> segment_of_point;    // per point of `cloud`: its segment, or −1
+  std::vector<int> primitive_of_point;  // per point of `cloud`: index into `primitives`, or −1
   double detection_ms = 0;   // scene into the memory, visual G-Prismatic, free space (a run adds
                              // the OAC session's evaluation of the whole hierarchy)
 };
