@@ -178,6 +178,7 @@ void Service::Broadcast(const strategy::PilotResult& r) {
   if (r.selection || r.step) Emit(SelectionMessage());
   if ((r.selection || r.step) && !session_->oac().empty())
     if (auto p = ProposalsMessage(); p) Emit(*p);
+  Emit(StateMessage());  // the base and the hands may have moved (base, a choice's base placement, execute)
 }
 
 void Service::Handle(int client, const Json& m, const Send& send) {

@@ -222,6 +222,15 @@ async function mainRun(browser, url) {
   const after = await page.evaluate(() => window.afford.state.scene?.scene ?? 0);
   check('A: continuous keeps perceiving until unticked', during >= before + 2 && after <= during + 1,
     `scenes ${before} -> ${during} (ticked) -> ${after} (unticked)`);
+  // E: the robot's base, set from the page (the `base` command; `state` follows).
+  await page.fill(tid('base-x'), '0.3');
+  await page.fill(tid('base-y'), '-0.2');
+  await page.fill(tid('base-yaw'), '10');
+  await page.click(tid('base-set'));
+  await page.waitForFunction(() => Math.abs((window.afford.state.base?.position[0] ?? 0) - 0.3) < 1e-6, null, { timeout: 20000 }).catch(() => {});
+  const base = await page.evaluate(() => window.afford.state.base);
+  check('E: Set base moves the robot', Math.abs(base.position[0] - 0.3) < 1e-6 && Math.abs(base.position[1] + 0.2) < 1e-6 &&
+    Math.abs(2 * Math.atan2(base.rotation[3], base.rotation[0]) - (10 * Math.PI) / 180) < 1e-6, JSON.stringify(base.position));
   // A second page asking to view: a viewer while this one is in control.
   const viewer = await browser.newPage({ viewport: VIEWPORT });
   await viewer.goto(`${url}${url.includes('?') ? '&' : '?'}role=viewer`);

@@ -158,13 +158,14 @@ export async function startMock({ root = defaultRoot(), port = 8080, quiet = fal
   const oacs = loadOacs();
   const clients = new Map(); // id → ws
   let nextClient = 1, control = null, scene = null, sceneId = 0, selection = null, running = null;
+  let base = { position: [0.7, 0, 0], rotation: [1, 0, 0, 0] };
   const history = [];
   const log = (line) => broadcast({ type: 'log', time: iso(), line });
   const send = (ws, m) => { const t = JSON.stringify(m); ws.bytesOut += Buffer.byteLength(t); ws.send(t); };
   const broadcast = (m) => { for (const ws of clients.values()) send(ws, m); };
   const emptySelection = () => ({ primitive: null, oac: null, proposal: null, poses: [], proposed: [], undo: 0 });
   const stateMessage = () => ({ type: 'state', control, running: running?.oac ?? null,
-    base: { position: [0.7, 0, 0], rotation: [1, 0, 0, 0] },
+    base,
     hands: [{ position: [0.95, -0.3, 1.05], rotation: [1, 0, 0, 0] }, { position: [0.95, 0.3, 1.05], rotation: [1, 0, 0, 0] }],
     selection: selection ?? emptySelection(), scene: sceneId });
   const primitive = (id) => scene?.find((p) => p.id === id);
@@ -216,7 +217,12 @@ export async function startMock({ root = defaultRoot(), port = 8080, quiet = fal
         broadcast(selectionMessage()); log(`hand ${hand} ${c.command === 'pose' ? 'posed' : 'shifted'}`);
         break;
       }
-      case 'base': break;
+      case 'base': {
+        const p = c.position ?? base.position, yaw = c.yaw ?? 0;
+        base = { position: [p[0], p[1], 0], rotation: [Math.cos(yaw / 2), 0, 0, Math.sin(yaw / 2)] };
+        broadcast(stateMessage());
+        break;
+      }
       case 'execute': {
         if (!selection?.oac) return fail(ws, id, 'execute: no OAC chosen');
         if (running) return fail(ws, id, `execute: ${running.oac} is running`);

@@ -4,7 +4,7 @@
 // release a `pose` command; task parameters; execute with its status; undo;
 // the event log.
 import { type Context, inControl } from '../context';
-import { byTestId, fmt, h, timeOfDay } from '../dom';
+import { byTestId, fmt, h, numberInput, timeOfDay } from '../dom';
 import { beliefCss } from '../decode';
 import type { OacParameter, Pose } from '../protocol';
 
@@ -43,6 +43,15 @@ export function executionWidget(ctx: Context): void {
   const status = h('div', { class: 'status idle', testid: 'exec-status' }, 'idle');
   const outcome = h('div', { class: 'muted', testid: 'exec-outcome' });
   const log = h('ol', { class: 'log', testid: 'event-log' });
+  // The robot's base on the floor (x, y in m, yaw in degrees): the `base`
+  // command; reach filters and the head views follow it.
+  const baseIn = [numberInput('base-x', 0, 0.05), numberInput('base-y', 0, 0.05), numberInput('base-yaw', 0, 5)];
+  const setBase = h('button', { testid: 'base-set', 'data-pilot-only': true }, 'Set base');
+  setBase.addEventListener('click', () => {
+    const [x, y, yaw] = baseIn.map((i) => Number(i.value));
+    ctx.client.send({ type: 'command', command: { command: 'base', position: [x, y, 0], yaw: (yaw * Math.PI) / 180 } });
+    ctx.log(`base: (${x.toFixed(2)}, ${y.toFixed(2)}), yaw ${yaw.toFixed(0)}°`);
+  });
   root.append(
     h('div', { class: 'row' }, 'hand', handButtons, mode, undo), poseInfo,
     h('table', { class: 'grid belief', testid: 'belief-readout' },
@@ -50,7 +59,16 @@ export function executionWidget(ctx: Context): void {
       h('tbody', {}, h('tr', {}, cells.b, cells.d, cells.u, cells.e))), beliefInfo,
     h('h3', {}, 'Task parameters'), params,
     h('div', { class: 'row' }, execute, status), outcome,
+    h('h3', {}, 'Robot base'), h('div', { class: 'crop', testid: 'base-form' }, 'x, y, yaw°', ...baseIn, setBase),
     h('h3', {}, 'Event log'), log);
+  ctx.listen((what) => {  // show where the base is, unless the pilot is typing there
+    const b = ctx.state.base;
+    if (what !== 'control' || !b || baseIn.includes(document.activeElement as HTMLInputElement)) return;
+    const [w, , , z] = b.rotation;
+    baseIn[0].value = b.position[0].toFixed(2);
+    baseIn[1].value = b.position[1].toFixed(2);
+    baseIn[2].value = ((2 * Math.atan2(z, w) * 180) / Math.PI).toFixed(0);
+  });
 
   ctx.log = (line: string) => {
     log.prepend(h('li', { class: 'log-line' }, h('span', { class: 'muted' }, timeOfDay(new Date().toISOString())), ' ', line));
