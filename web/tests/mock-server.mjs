@@ -18,7 +18,9 @@ import { WebSocketServer } from 'ws';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.png': 'image/png' };
-const STAGES = ['captured', 'transformed', 'filtered', 'segmented', 'labelled'];
+const STAGES = ['captured', 'transformed', 'filtered', 'segmented', 'labelled'];  // cloud stages
+// The pipeline's timed stages, as the real server names them (PILOT.md).
+const PIPELINE = ['capture and registration', 'filter', 'segmentation', 'primitives', 'affordances'];
 const iso = (t = Date.now()) => new Date(t).toISOString();
 const DOWN = [0, 1, 0, 0]; // (w, x, y, z): 180° about x, the grasp direction z pointing down
 
@@ -262,7 +264,7 @@ export async function startMock({ root = defaultRoot(), port = 8080, quiet = fal
     scene = scenePrimitives();
     sceneId += 1;
     selection = emptySelection();
-    const stages = STAGES.map((name, i) => ({ name, ms: [12.5, 3.1, 40.2, 310.7, 95.4][i], captured: iso(t0 - 500) }));
+    const stages = PIPELINE.map((name, i) => ({ name, ms: [12.5, 3.1, 40.2, 310.7, 95.4][i], captured: iso(t0 - 500) }));
     setTimeout(() => {
       broadcast({ type: 'scene', scene: sceneId, captured: iso(t0 - 500), stages, primitives: scene });
       broadcast(selectionMessage());
