@@ -294,6 +294,16 @@ bool FitSphere(const Context& cx, const std::vector<int>& idx, Model* m) {
   return true;
 }
 
+// RMS distance of points idx from model m (summed in idx's order).
+double Rms(const Context& cx, const Model& m, const std::vector<int>& idx) {
+  double ss = 0;
+  for (int i : idx) {
+    const double e = Distance(m, cx.f.points[i].cast<double>());
+    ss += e * e;
+  }
+  return idx.empty() ? 0 : std::sqrt(ss / static_cast<double>(idx.size()));
+}
+
 void Inliers(const Context& cx, const Model& m, const std::vector<int>& idx, std::vector<int>* in,
              double* rms) {
   in->clear();
@@ -538,9 +548,7 @@ std::vector<Fitted> FitGroup(const Context& cx, std::vector<int> idx, int segmen
       Fitted piece;
       piece.m = f.m;
       piece.segment = segment;
-      double ss = 0;
-      for (int i : comp) { const double e = Distance(f.m, cx.f.points[i].cast<double>()); ss += e * e; }
-      piece.rms = std::sqrt(ss / static_cast<double>(comp.size()));
+      piece.rms = Rms(cx, f.m, comp);
       piece.inliers = std::move(comp);
       out.push_back(std::move(piece));
       any = true;
@@ -661,14 +669,9 @@ std::vector<Fitted> Algorithm1(const Context& cx, std::vector<int> O, int segmen
       Fitted f;
       f.m = m;
       f.segment = segment;
-      double ss = 0;
-      for (int k : cl.indices) {
-        f.inliers.push_back(O[k]);
-        const double e = Distance(m, cx.f.points[O[k]].cast<double>());
-        ss += e * e;
-      }
+      for (int k : cl.indices) f.inliers.push_back(O[k]);
+      f.rms = Rms(cx, m, f.inliers);  // before sorting: the sum in the order the points came
       std::sort(f.inliers.begin(), f.inliers.end());
-      f.rms = std::sqrt(ss / static_cast<double>(f.inliers.size()));
       out.push_back(std::move(f));
     }
     std::vector<char> taken(O.size(), 0);
@@ -1126,9 +1129,7 @@ bool AcceptThinPlane(const Context& cx, const Segmentation& seg, const NearExpla
   if (InPlaneWidth(cx, f->m.n, f->inliers) <= 2 * cx.o.thin_max_radius || 2 * touching > f->inliers.size() ||
       !ThinParts(cx, seg, *f))
     return false;
-  double ss = 0;
-  for (int i : f->inliers) { const double e = Distance(f->m, cx.f.points[i].cast<double>()); ss += e * e; }
-  f->rms = std::sqrt(ss / static_cast<double>(f->inliers.size()));
+  f->rms = Rms(cx, f->m, f->inliers);
   f->segment = seg.segment[f->inliers[0]];
   return ToPrimitive(cx, *f, up, p) && RimShare(cx, *p->plane(), f->inliers) >= cx.o.thin_plane_rim;
 }

@@ -21,7 +21,6 @@ namespace {
 using internal::Motion;
 using internal::Tracker;
 
-constexpr double kG = 9.81;
 const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();
 
 struct Entry {
@@ -132,7 +131,7 @@ void Program::Press(const ActionRequest& q, bool support) {
   if (!PalmContact(q, "no surface at the pose to press on", &c)) return;
   Tracker tr;
   tr.Begin(w_, c.body, c.point);
-  const double force = support ? lim_.support_share * lim_.weight * kG : lim_.lean_force;
+  const double force = support ? lim_.support_share * lim_.weight * kGravity : lim_.lean_force;
   r_->limit = force;
   const Eigen::Vector3d z = q.X_WE.R.col(2);
   const RigidPose from = h_->Pose(0);
@@ -200,7 +199,7 @@ void Program::Lift(const ActionRequest& q, const std::vector<int>& hands, const 
     if (!Grasp(hands[k], X[k], target)) return;
   Tracker tr;
   tr.Begin(w_, target, X[0].t);
-  const double payload = lim_.payload * static_cast<double>(hands.size()) * kG;
+  const double payload = lim_.payload * static_cast<double>(hands.size()) * kGravity;
   r_->limit = payload;
   std::vector<RigidPose> from;
   for (int i : hands) from.push_back(h_->Pose(i));

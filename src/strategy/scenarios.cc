@@ -254,14 +254,12 @@ Status Walkman(Context& c) {
     }
     auto valve = Candidates(c, "bi-turn");
     if (!valve) return valve.error();
+    // A reachable pair on any candidate: turn (BiTurn acts only then).
     std::string last;
-    for (const auto& k : *valve) {  // a reachable pair on any candidate: turn
-      std::string why;
-      auto ch = c.Choose("bi-turn", k.primitive, &why);
-      if (!ch) return ch.error();
-      if (!*ch) continue;
-      auto turned = BiTurn(c, *valve, M_PI / 2, &last);
-      if (!turned) return turned.error();
+    const int before = c.attempts();
+    auto turned = BiTurn(c, *valve, M_PI / 2, &last);
+    if (!turned) return turned.error();
+    if (c.attempts() > before) {
       const bool ok = *turned >= M_PI / 2;
       return c.Finish(ok, Fmt("valve turned %.0f°", *turned * 180 / M_PI) + notes + (ok ? "" : "; last: " + last));
     }
@@ -286,7 +284,7 @@ Status Walkman(Context& c) {
       (*ch)->why = "closest removable primitive while the valve is out of reach; " + (*ch)->why;
       // The wrist's limit while carrying: the robot's payload (WALK-MAN: 10 kg),
       // not the OAC's default, which suits a smaller robot.
-      const double carry_limit = c.robot().actions.payload * 9.81;
+      const double carry_limit = c.robot().actions.payload * sim::kGravity;
       auto st = c.Execute(**ch, {{"payload_force", carry_limit}});
       if (!st) return st.error();
       if (st->outcome != "success") given_up.push_back(k.centre);

@@ -111,6 +111,8 @@ struct ActionResult {
   std::string ToJson() const;
 };
 
+inline constexpr double kGravity = 9.81;  // m/s²: a payload (kg) as a wrist force, a weight share as a press
+
 struct ActionOptions {
   double approach_speed = 0.3;  // m/s
   double act_speed = 0.1;       // m/s (press, lift, pull)
