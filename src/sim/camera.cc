@@ -49,10 +49,10 @@ Vector3d PixelRay(const CameraOptions& o, int u, int v) {
 double MeasuredDepth(const CameraOptions& o, double z, std::uint64_t i) {
   if (!o.noise) return z;
   if (o.sigma_coeff > 0) z += o.sigma_coeff * z * z * Normal(o.seed, i);
-  if (o.disparity_step > 0 && z > 0) {
-    double k = o.fx * o.baseline;
-    double d = std::floor(k / z / o.disparity_step + 0.5) * o.disparity_step;
-    z = d > 0 ? k / d : z;
+  if (o.disparity_step > 0 && z > 0) {  // disparity fx·b/z, in steps, rounded
+    double k = o.fx * o.baseline / o.disparity_step;
+    double steps = std::floor(k / z + 0.5);
+    z = steps > 0 ? k / steps : z;
   }
   return z;
 }
@@ -95,6 +95,7 @@ Status CameraOptions::Validate() const {
 Result<perception::Cloud> Capture(const World& world, const RigidPose& X_WC, const CameraOptions& o) {
   if (auto s = o.Validate(); !s) return s.error();
   Scene scene(world);
+  scene.SetEye(X_WC.t);
   if (int g = scene.Inside(X_WC.t); g >= 0) {
     const char* gn = mj_id2name(world.model(), mjOBJ_GEOM, g);
     std::string geom = gn ? std::string(gn) : std::to_string(g);  // unnamed: its id
@@ -110,19 +111,21 @@ Result<perception::Cloud> Capture(const World& world, const RigidPose& X_WC, con
   c.height = o.height;
   c.X_WS = X_WC;
   const std::size_t n = std::size_t(o.width) * o.height;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  c.points.assign(n, Eigen::Vector3f::Constant(nan));
-  c.labels.assign(n, 0);
-  c.rgb.assign(n, 0);
+  c.points.resize(n);  // not initialised: every pixel is written below
+  c.labels.resize(n);
+  c.rgb.resize(n);
   const double cos_max = std::cos(o.max_incidence_deg * std::numbers::pi / 180);
+  const Eigen::Vector3f none = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   std::vector<std::uint32_t> colour(world.model()->ngeom);
   for (int g = 0; g < world.model()->ngeom; ++g) colour[g] = GeomColour(world.model(), g);
   ForEachPixel(o, [&](int u, int v, std::size_t i) {
     Vector3d dc = PixelRay(o, u, v), d = X_WC.R * dc;
     RayHit h = CastWith(scene, o, X_WC.t, d);
-    if (h.geom < 0) return;
     double z = h.t * dc.z();
-    if (z < o.min_range || z > o.max_range || -h.normal.dot(d) < cos_max) return;
+    if (h.geom < 0 || z < o.min_range || z > o.max_range || -h.normal.dot(d) < cos_max) {
+      c.points[i] = none;
+      return;
+    }
     double zm = MeasuredDepth(o, z, i);
     Vector3d pc = o.noise ? Vector3d((u - o.cx) / o.fx * zm, (v - o.cy) / o.fy * zm, zm) : Vector3d(h.t * dc);
     c.points[i] = (X_WC * pc).cast<float>();
@@ -135,6 +138,7 @@ Result<perception::Cloud> Capture(const World& world, const RigidPose& X_WC, con
 
 std::vector<std::uint32_t> Render(const World& world, const RigidPose& X_WC, const CameraOptions& o) {
   Scene scene(world);
+  scene.SetEye(X_WC.t);
   std::vector<std::uint32_t> img(std::size_t(o.width) * o.height, 0);
   ForEachPixel(o, [&](int u, int v, std::size_t i) {
     Vector3d d = X_WC.R * PixelRay(o, u, v);

@@ -55,6 +55,7 @@ void BM_CastBvh(benchmark::State& state) {
   const World& w = Kitchen();
   RigidPose X = *w.CameraPose("head_center");
   Scene scene(w);
+  scene.SetEye(X.t);
   std::vector<Eigen::Vector3d> rays;
   for (int v = 0; v < 480; ++v)
     for (int u = 0; u < 640; ++u) rays.push_back(X.R * Eigen::Vector3d((u - 319.5) / 525, (v - 239.5) / 525, 1).normalized());

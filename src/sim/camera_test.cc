@@ -47,15 +47,20 @@ TEST(CameraTest, BvhAgreesWithMujocoRayInEveryBundledWorld) {
     Scene scene(*w);
     for (const std::string& view : w->HeadViews()) {
       RigidPose X = *w->CameraPose(view);
+      // The camera's own scene casts from its eye; the shared one from any point.
+      Scene eyed(*w);
+      eyed.SetEye(X.t);
       int differ = 0, rays = 0;
       for (int v = 0; v < 480; v += 6)
         for (int u = 0; u < 640; u += 6, ++rays) {
           Vector3d d = X.R * Vector3d((u - 319.5) / 525, (v - 239.5) / 525, 1).normalized();
-          RayHit a = scene.Cast(X.t, d), b = scene.CastMujoco(X.t, d);
-          bool same = a.geom == b.geom || (a.geom >= 0 && b.geom >= 0 && std::abs(a.t - b.t) < 1e-9);
-          if (!same || (a.geom >= 0 && std::abs(a.t - b.t) > 1e-7)) ++differ;
+          RayHit b = scene.CastMujoco(X.t, d);
+          for (const RayHit& a : {scene.Cast(X.t, d), eyed.Cast(X.t, d)}) {
+            bool same = a.geom == b.geom || (a.geom >= 0 && b.geom >= 0 && std::abs(a.t - b.t) < 1e-9);
+            if (!same || (a.geom >= 0 && std::abs(a.t - b.t) > 1e-7)) ++differ;
+          }
         }
-      EXPECT_EQ(differ, 0) << name << "/" << view << ": " << differ << " of " << rays << " rays differ";
+      EXPECT_EQ(differ, 0) << name << "/" << view << ": " << differ << " of " << 2 * rays << " casts differ";
     }
   }
 }

@@ -1,8 +1,10 @@
 // Scene: ray casting against a World's visible geoms through a bounding-volume
-// hierarchy (median split on the longest centroid axis, two geoms per leaf,
-// near child first). Infinite planes stay outside the tree and are tested by
-// every ray. Geom intersections are analytic in the geom's frame; meshes go
-// through MuJoCo's mj_rayMesh (their normal is taken as facing the ray).
+// hierarchy (surface-area-heuristic splits, at most two geoms per leaf, near
+// child first, branch-free slab tests). Infinite planes stay outside the tree
+// and are tested by every ray, on their local z alone. Geom intersections are
+// analytic in the geom's frame; a camera's eye is moved into every geom's
+// frame once (SetEye). Meshes go through MuJoCo's mj_rayMesh (their normal is
+// taken as facing the ray).
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -24,6 +26,7 @@ struct Geom {
   int id = 0, type = 0;
   Vector3d pos, size, lo, hi;
   Eigen::Matrix3d R;  // local → world
+  Vector3d eye;       // the scene's eye in the local frame (Scene::SetEye)
 };
 
 struct LocalHit {
@@ -49,7 +52,7 @@ LocalHit HitBox(const Vector3d& o, const Vector3d& d, const Vector3d& s) {
       if (std::abs(o[i]) > s[i]) return {};
       continue;
     }
-    double t0 = (-s[i] - o[i]) / d[i], t1 = (s[i] - o[i]) / d[i];
+    double inv = 1 / d[i], t0 = (-s[i] - o[i]) * inv, t1 = (s[i] - o[i]) * inv;
     if (t0 > t1) std::swap(t0, t1);
     if (t0 > t_near) t_near = t0, axis = i;
     t_far = std::min(t_far, t1);
@@ -149,18 +152,14 @@ struct Node {
   int first = 0, count = 0;  // leaf: geoms [first, first+count); inner: children first and −count
 };
 
-// Entry distance of the ray into [lo, hi], or kNone.
+// Entry distance of the ray into [lo, hi], or kNone (slabs without early
+// exits: the branches they would take are not predictable ray to ray).
 inline double EnterBox(const Vector3d& lo, const Vector3d& hi, const Vector3d& o, const Vector3d& inv,
                        double t_max) {
-  double t0 = 0, t1 = t_max;
-  for (int i = 0; i < 3; ++i) {
-    double a = (lo[i] - o[i]) * inv[i], b = (hi[i] - o[i]) * inv[i];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return kNone;
-  }
-  return t0;
+  Vector3d a = (lo - o).cwiseProduct(inv), b = (hi - o).cwiseProduct(inv);
+  Vector3d near = a.cwiseMin(b), far = a.cwiseMax(b);
+  double t0 = std::max(0.0, near.maxCoeff()), t1 = std::min(t_max, far.minCoeff());
+  return t0 > t1 ? kNone : t0;
 }
 
 double HalfArea(const Vector3d& lo, const Vector3d& hi) {
@@ -205,9 +204,12 @@ struct Scene::Impl {
   std::vector<Geom> geoms;   // BVH order
   std::vector<Geom> planes;  // unbounded planes
   std::vector<Node> nodes;
+  bool has_eye = false;
+  Vector3d eye;
 
   int Build(int first, int count);
-  void Visit(const Geom& g, const Vector3d& o, const Vector3d& d, RayHit& best) const;
+  void Visit(const Geom& g, const Vector3d& o, const Vector3d& d, bool from_eye, RayHit& best) const;
+  void VisitPlane(const Geom& g, const Vector3d& o, const Vector3d& d, bool from_eye, RayHit& best) const;
 };
 
 int Scene::Impl::Build(int first, int count) {
@@ -231,8 +233,8 @@ int Scene::Impl::Build(int first, int count) {
   return id;
 }
 
-void Scene::Impl::Visit(const Geom& g, const Vector3d& o, const Vector3d& d, RayHit& best) const {
-  Vector3d ol = g.R.transpose() * (o - g.pos), dl = g.R.transpose() * d;
+void Scene::Impl::Visit(const Geom& g, const Vector3d& o, const Vector3d& d, bool from_eye, RayHit& best) const {
+  Vector3d ol = from_eye ? g.eye : Vector3d(g.R.transpose() * (o - g.pos)), dl = g.R.transpose() * d;
   double t;
   Vector3d n;
   if (g.type == mjGEOM_MESH) {
@@ -249,6 +251,22 @@ void Scene::Impl::Visit(const Geom& g, const Vector3d& o, const Vector3d& d, Ray
   best.t = t;
   best.geom = g.id;
   best.normal = n.dot(d) > 0 ? Vector3d(-n) : n;
+}
+
+// An unbounded plane is tested by every ray, so it gets its own test: only
+// the local z of the ray decides its t (both sides infinite; a plane bounded
+// along one side goes through Visit).
+void Scene::Impl::VisitPlane(const Geom& g, const Vector3d& o, const Vector3d& d, bool from_eye,
+                             RayHit& best) const {
+  if (g.size.x() > 0 || g.size.y() > 0) return Visit(g, o, d, from_eye, best);
+  Vector3d up = g.R.col(2);
+  double dz = up.dot(d);
+  if (dz > -1e-12) return;
+  double t = -(from_eye ? g.eye.z() : up.dot(o - g.pos)) / dz;
+  if (t <= 0 || t >= best.t) return;
+  best.t = t;
+  best.geom = g.id;
+  best.normal = up.normalized();
 }
 
 Scene::Scene(const World& world) : impl_(new Impl) {
@@ -284,12 +302,20 @@ Scene& Scene::operator=(Scene&& o) noexcept {
   std::swap(impl_, o.impl_);
   return *this;
 }
+void Scene::SetEye(const Vector3d& eye) {
+  impl_->has_eye = true;
+  impl_->eye = eye;
+  for (auto* list : {&impl_->geoms, &impl_->planes})
+    for (Geom& g : *list) g.eye = g.R.transpose() * (eye - g.pos);
+}
+
 int Scene::size() const { return int(impl_->geoms.size() + impl_->planes.size()); }
 
 RayHit Scene::Cast(const Vector3d& o, const Vector3d& d, double t_max) const {
   RayHit best;
   best.t = t_max;
-  for (const Geom& p : impl_->planes) impl_->Visit(p, o, d, best);
+  bool from_eye = impl_->has_eye && o == impl_->eye;
+  for (const Geom& p : impl_->planes) impl_->VisitPlane(p, o, d, from_eye, best);
   if (impl_->nodes.empty()) return best.geom < 0 ? RayHit{} : best;
   Vector3d inv(1 / d.x(), 1 / d.y(), 1 / d.z());
   std::array<int, 64> stack;
@@ -299,7 +325,7 @@ RayHit Scene::Cast(const Vector3d& o, const Vector3d& d, double t_max) const {
   while (top > 0) {
     const Node& n = nodes[stack[--top]];
     if (n.count > 0) {
-      for (int i = n.first; i < n.first + n.count; ++i) impl_->Visit(impl_->geoms[i], o, d, best);
+      for (int i = n.first; i < n.first + n.count; ++i) impl_->Visit(impl_->geoms[i], o, d, from_eye, best);
       continue;
     }
     int a = n.first, b = -n.count;
@@ -324,7 +350,7 @@ RayHit Scene::CastMujoco(const Vector3d& o, const Vector3d& d) const {
       if (g.id == geom) {
         RayHit local;
         local.t = kNone;
-        impl_->Visit(g, o, d, local);
+        impl_->Visit(g, o, d, false, local);
         h.normal = local.geom >= 0 ? local.normal : Vector3d(-d);
       }
   return h;

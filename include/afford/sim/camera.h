@@ -67,6 +67,9 @@ class Scene {
   ~Scene();
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;
+  // Rays from this point (a camera's centre) are cast faster: their origin
+  // is moved into each geom's frame once here, not once per ray.
+  void SetEye(const Eigen::Vector3d& eye);
   // Closest hit of the ray o + t·d (d unit), t in (0, t_max].
   RayHit Cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max = 1e9) const;
   // The same with mj_ray (the baseline; normals from afford's geometry).
