@@ -1,6 +1,7 @@
 // afford eval kitchen — the thesis's kitchen experiment (§7.2.1): writes
-// OUT/kitchen.csv, OUT/kitchen_free_space.csv and OUT/kitchen.svg and prints
-// a summary (afford::evaluation::kitchen, docs/KITCHEN.md).
+// OUT/kitchen.csv, OUT/kitchen_free_space.csv, OUT/kitchen_picks.csv and
+// OUT/kitchen.svg and prints a summary (afford::evaluation::kitchen,
+// docs/KITCHEN.md).
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -39,6 +40,12 @@ void PrintSummary(const evaluation::kitchen::Report& r) {
   for (const auto& w : r.rows)
     std::printf("%-9s %-7s %5d %7.3f %7.3f %7.3f %7.3f\n", w.strategy.c_str(), w.segmentation.c_str(), w.validations,
                 w.precision, w.recall, w.f1, w.uncertainty_mean);
+  std::printf("picks: %-9s %-7s %5s %6s %6s %6s %9s %6s %6s %6s\n", "strategy", "segm.", "picks", "handle", "object",
+              "other", "confirmed", "prims", "E", "u");
+  for (const auto& m : evaluation::kitchen::SummarizePicks(r))
+    std::printf("picks: %-9s %-7s %5zu %6zu %6zu %6zu %9zu %6zu %6.3f %6.3f\n", m.strategy.c_str(),
+                m.segmentation.c_str(), m.picks, m.handle, m.object, m.other, m.confirmed, m.primitives, m.e_mean,
+                m.u_mean);
 }
 
 }  // namespace
@@ -51,8 +58,8 @@ int EvalKitchen(int argc, char** argv) {
   cli::Parser p("afford eval kitchen",
                 "The thesis's kitchen experiment (§7.2.1): simulated head views of the kitchen, perceived with the\n"
                 "world's labels and with afford's segmentation, G-Prismatic validated by grasping in the simulated\n"
-                "world, poses chosen by paper and boundary. Writes OUT/kitchen.csv, OUT/kitchen_free_space.csv\n"
-                "and OUT/kitchen.svg.");
+                "world, poses chosen by paper and boundary. Writes OUT/kitchen.csv, OUT/kitchen_free_space.csv,\n"
+                "OUT/kitchen_picks.csv (every validation chosen) and OUT/kitchen.svg.");
   p.Option("--world", "W", "MJCF world file or bundled world name (default kitchen)", &world)
       .Option("--robot", "R", "robot name or file (default armar3)", &robot)
       .Number("--stand", "M", "metres the robot steps forward from robot_base to validate (default 0.5)", &stand)
@@ -87,6 +94,7 @@ int EvalKitchen(int argc, char** argv) {
   const std::string base = out_dir + "/kitchen";
   for (const auto& [path, text] : {std::pair{base + ".csv", evaluation::kitchen::ToCsv(*rep)},
                                    {base + "_free_space.csv", evaluation::kitchen::FreeSpaceCsv(*rep)},
+                                   {base + "_picks.csv", evaluation::kitchen::PicksCsv(*rep)},
                                    {base + ".svg", evaluation::kitchen::ToSvg(*rep)}})
     if (auto s = io::WriteTextFile(path, text); !s) return cli::Fail("eval kitchen: " + s.message());
   PrintSummary(*rep);

@@ -153,14 +153,22 @@ void ChooseSample(const fusion::FusedScene& f, int node, const sim::Reach& reach
   std::sort(s->sample.begin(), s->sample.end());
 }
 
+// What a grasp acted on, by the world's annotation: a body named *_handle,
+// a loose object (its root has a free joint), or anything else.
+const char* KindOf(const sim::World& w, const std::string& body) {
+  const int id = w.BodyId(body);
+  if (body.size() >= 7 && body.compare(body.size() - 7, 7, "_handle") == 0) return "handle";
+  if (id > 0 && w.bodies()[w.bodies()[id].root].free) return "object";
+  return "other";
+}
+
 void Annotate(const sim::World& w, const sim::ActionResult& r, Agreement* a) {
   if (r.outcome == sim::Outcome::kInconclusive) return void(++a->inconclusive);
   const bool ok = r.outcome == sim::Outcome::kConfirmed;
-  const std::string& t = r.target;
-  const int id = w.BodyId(t);
-  if (t.size() >= 7 && t.compare(t.size() - 7, 7, "_handle") == 0) {
+  const std::string kind = KindOf(w, r.target);
+  if (kind == "handle") {
     ++(ok ? a->handle_confirmed : a->handle_refuted);
-  } else if (id > 0 && w.bodies()[w.bodies()[id].root].free) {
+  } else if (kind == "object") {
     ++(ok ? a->object_confirmed : a->object_refuted);
   } else {
     ++(ok ? a->other_confirmed : a->other_refuted);
@@ -198,23 +206,29 @@ Score ScoreScene(const fusion::FusedScene& f, int node, const Scene& s) {
 }
 
 // Shared outcome cache of one scene: (prim, pose) → outcome.
+// A grasp's outcome and the body it acted on.
+struct Known {
+  sim::Outcome outcome = sim::Outcome::kInconclusive;
+  std::string body;
+};
+
 class OutcomeCache {
  public:
-  bool Find(PoseRef p, sim::Outcome* o) {
+  bool Find(PoseRef p, Known* k) {
     std::lock_guard<std::mutex> l(m_);
     auto it = map_.find(p);
     if (it == map_.end()) return false;
-    *o = it->second;
+    *k = it->second;
     return true;
   }
-  void Put(PoseRef p, sim::Outcome o) {
+  void Put(PoseRef p, const sim::ActionResult& r) {
     std::lock_guard<std::mutex> l(m_);
-    map_.emplace(p, o);
+    map_.emplace(p, Known{r.outcome, r.target});
   }
 
  private:
   std::mutex m_;
-  std::map<PoseRef, sim::Outcome> map_;
+  std::map<PoseRef, Known> map_;
 };
 
 }  // namespace
@@ -344,7 +358,7 @@ Status GroundTruth(const Setup& s, const Options& o, Scene* sc, OutcomeCache* ca
   if (!world) return world.error();
   for (std::size_t k = 0; k < results.size(); ++k) {
     sc->truth[k] = results[k].outcome;
-    cache->Put(sc->sample[k], results[k].outcome);
+    cache->Put(sc->sample[k], results[k]);
     Annotate(*world, results[k], &sc->summary.agreement);
     sc->summary.positives += results[k].outcome == sim::Outcome::kConfirmed;
   }
@@ -395,8 +409,28 @@ namespace {
 
 struct JobResult {
   std::vector<Score> at;  // per reported checkpoint
+  std::vector<Pick> picks;
   std::size_t actions = 0;
 };
+
+// The pick of round r (0-based) at pose j of primitive pi, before its outcome.
+Pick MakePick(const fusion::FusedScene& f, int node, std::size_t pi, std::size_t j, int round, const Known& k,
+              const sim::World& w) {
+  Pick p;
+  p.round = round + 1;
+  p.primitive = f.primitive(pi).id;
+  p.pose = static_cast<std::uint32_t>(j);
+  const Eigen::Vector3d t = f.sampling(pi).Pose(j).translation();
+  for (int a = 0; a < 3; ++a) p.position[a] = t[a];
+  const belief::Field* fld = f.Field(node, pi);
+  p.b = fld->b[j];
+  p.d = fld->d[j];
+  p.u = 1.0 - p.b - p.d;
+  p.outcome = std::string(sim::ToString(k.outcome));
+  p.body = k.body;
+  p.kind = KindOf(w, k.body);
+  return p;
+}
 
 // One validation run of one strategy on one scene.
 Result<JobResult> ValidationRun(const Setup& s, const Options& o, const Scene& sc, selection::Strategy strategy,
@@ -424,14 +458,16 @@ Result<JobResult> ValidationRun(const Setup& s, const Options& o, const Scene& s
     const std::size_t pi = next->primitive_index, j = next->pose;
     const PoseRef ref{static_cast<std::uint32_t>(pi), static_cast<std::uint32_t>(j)};
     const Eigen::Isometry3d X = f->sampling(pi).Pose(j);
-    sim::Outcome outcome;
-    if (!cache->Find(ref, &outcome)) {
+    Known known;
+    if (!cache->Find(ref, &known)) {
       auto res = actor->Grasp(X);
       if (!res) return res.error();
-      outcome = res->outcome;
-      cache->Put(ref, outcome);
+      known = {res->outcome, res->target};
+      cache->Put(ref, *res);
       ++out.actions;
     }
+    const sim::Outcome outcome = known.outcome;
+    out.picks.push_back(MakePick(*f, node, pi, j, r, known, *actor->world));
     if (outcome == sim::Outcome::kInconclusive) {
       skip[pi][j] = 1;
     } else {
@@ -491,6 +527,15 @@ Status Rounds(const Setup& s, const Options& o, const std::vector<Scene>& scenes
         }
         rep->rows.push_back(row);
       }
+  for (int si = 0; si < static_cast<int>(scenes.size()); ++si)
+    for (int gi = 0; gi < ns; ++gi)
+      for (int run = 0; run < o.runs; ++run)
+        for (Pick p : results[(si * ns + gi) * o.runs + run].picks) {
+          p.strategy = std::string(selection::ToString(o.strategies[gi]));
+          p.segmentation = scenes[si].name;
+          p.run = run;
+          rep->picks.push_back(std::move(p));
+        }
   for (const auto& r : results) rep->actions += r.actions;
   return {};
 }
@@ -540,6 +585,58 @@ std::string ToCsv(const Report& r) {
     s += buf;
   }
   return s;
+}
+
+namespace {
+
+// A CSV field: quoted when it holds a comma, a quote or a line break.
+std::string CsvField(const std::string& v) {
+  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+std::string PicksCsv(const Report& r) {
+  std::string s = "strategy,segmentation,run,round,primitive,pose,x,y,z,b,d,u,outcome,body,kind\n";
+  char buf[256];
+  for (const Pick& p : r.picks) {
+    std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%u,%u,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%s,", p.strategy.c_str(),
+                  p.segmentation.c_str(), p.run, p.round, p.primitive, p.pose, p.position[0], p.position[1],
+                  p.position[2], p.b, p.d, p.u, p.outcome.c_str());
+    s += buf + CsvField(p.body) + "," + p.kind + "\n";
+  }
+  return s;
+}
+
+std::vector<PickSummary> SummarizePicks(const Report& r) {
+  std::vector<PickSummary> out;
+  for (const Row& w : r.rows) {
+    if (!out.empty() && out.back().strategy == w.strategy && out.back().segmentation == w.segmentation) continue;
+    PickSummary m;
+    m.strategy = w.strategy;
+    m.segmentation = w.segmentation;
+    std::vector<std::uint32_t> prims;
+    for (const Pick& p : r.picks) {
+      if (p.strategy != w.strategy || p.segmentation != w.segmentation) continue;
+      ++m.picks;
+      m.handle += p.kind == "handle";
+      m.object += p.kind == "object";
+      m.other += p.kind == "other";
+      m.confirmed += p.outcome == "confirmed";
+      m.inconclusive += p.outcome == "inconclusive";
+      m.e_mean += p.b + 0.5 * p.u;
+      m.u_mean += p.u;
+      prims.push_back(p.primitive);
+    }
+    std::sort(prims.begin(), prims.end());
+    m.primitives = static_cast<std::size_t>(std::unique(prims.begin(), prims.end()) - prims.begin());
+    if (m.picks) m.e_mean /= double(m.picks), m.u_mean /= double(m.picks);
+    out.push_back(m);
+  }
+  return out;
 }
 
 std::string FreeSpaceCsv(const Report& r) {

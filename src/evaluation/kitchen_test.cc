@@ -63,6 +63,40 @@ TEST(Kitchen, CsvSchemaAndValidationCounts) {
   EXPECT_NE(ToSvg(r).find("</svg>"), std::string::npos);
 }
 
+// Every validation a strategy chose is listed, in order, with a belief and a
+// kind, and the summary counts the same picks.
+TEST(Kitchen, PicksListEveryValidation) {
+  const Report& r = Shared();
+  const std::string csv = PicksCsv(r);
+  EXPECT_EQ(csv.rfind("strategy,segmentation,run,round,primitive,pose,x,y,z,b,d,u,outcome,body,kind\n", 0), 0u);
+  std::map<std::string, int> last;
+  for (const Pick& p : r.picks) {
+    const std::string key = p.strategy + "/" + p.segmentation;
+    EXPECT_EQ(p.round, last[key] + 1) << key;  // one run each: rounds 1, 2, ...
+    last[key] = p.round;
+    EXPECT_GE(p.b, 0.0);
+    EXPECT_GE(p.d, 0.0);
+    EXPECT_NEAR(p.b + p.d + p.u, 1.0, 1e-6);
+    EXPECT_TRUE(p.outcome == "confirmed" || p.outcome == "refuted" || p.outcome == "inconclusive") << p.outcome;
+    EXPECT_TRUE(p.kind == "handle" || p.kind == "object" || p.kind == "other") << p.kind;
+    if (p.kind == "handle") EXPECT_NE(p.body.find("_handle"), std::string::npos);
+  }
+  const auto sum = SummarizePicks(r);
+  ASSERT_EQ(sum.size(), 4u);  // strategies × segmentations
+  std::size_t picks = 0;
+  for (const PickSummary& m : sum) {
+    EXPECT_EQ(m.picks, static_cast<std::size_t>(last[m.strategy + "/" + m.segmentation]));
+    EXPECT_LE(m.picks, 6u);  // rounds
+    EXPECT_EQ(m.handle + m.object + m.other, m.picks);
+    EXPECT_LE(m.confirmed + m.inconclusive, m.picks);
+    EXPECT_LE(m.primitives, m.picks);
+    picks += m.picks;
+  }
+  EXPECT_EQ(picks, r.picks.size());
+  EXPECT_GT(picks, 0u);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + r.picks.size());
+}
+
 // Validations only add evidence, so the mean uncertainty on the sample never
 // rises from 0 to the last checkpoint.
 TEST(Kitchen, ValidationLowersUncertainty) {
@@ -115,6 +149,7 @@ TEST(Kitchen, DeterministicForAnyThreadCount) {
   ASSERT_TRUE(one.ok()) << one.message();
   EXPECT_EQ(ToCsv(*one), ToCsv(Shared()));
   EXPECT_EQ(FreeSpaceCsv(*one), FreeSpaceCsv(Shared()));
+  EXPECT_EQ(PicksCsv(*one), PicksCsv(Shared()));
 }
 
 TEST(Kitchen, BadOptions) {

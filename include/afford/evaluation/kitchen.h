@@ -117,8 +117,31 @@ struct SegmentationSummary {
   double perceive_ms = 0, ground_truth_ms = 0;
 };
 
+// One validation a strategy chose: where, with what belief, and what the
+// grasp touched (OUT/kitchen_picks.csv).
+struct Pick {
+  std::string strategy, segmentation;
+  int run = 0, round = 0;          // round 1 is the first validation
+  std::uint32_t primitive = 0;     // primitive id in the segmentation's scene
+  std::uint32_t pose = 0;          // index in its pose sampling
+  double position[3] = {0, 0, 0};  // of the pose (m, world)
+  double b = 0, d = 0, u = 0;      // fused G-Prismatic at the pose when it was chosen
+  std::string outcome;             // confirmed, refuted or inconclusive
+  std::string body;                // the body the grasp acted on ("" if none)
+  std::string kind;                // handle, object (loose) or other (as Agreement)
+};
+
+// The picks of one strategy on one segmentation, over its runs.
+struct PickSummary {
+  std::string strategy, segmentation;
+  std::size_t picks = 0, handle = 0, object = 0, other = 0, confirmed = 0, inconclusive = 0;
+  std::size_t primitives = 0;      // distinct primitives validated
+  double e_mean = 0, u_mean = 0;   // at the picks, when chosen
+};
+
 struct Report {
   std::vector<Row> rows;  // segmentation, strategy, validations
+  std::vector<Pick> picks;  // segmentation, strategy, run, round
   std::vector<FreeSpaceRow> free_space;
   std::vector<SegmentationSummary> segmentations;
   std::size_t points = 0, views = 0;  // registered cloud
@@ -135,6 +158,10 @@ Result<Report> Run(const Options& options);
 std::string ToCsv(const Report& report);
 // Header "segmentation,free_space,precision,recall,f1,precision_positive,recall_positive,predicted_positive,blocked".
 std::string FreeSpaceCsv(const Report& report);
+// Header "strategy,segmentation,run,round,primitive,pose,x,y,z,b,d,u,outcome,body,kind".
+std::string PicksCsv(const Report& report);
+// One row per strategy × segmentation, in the order of report.rows.
+std::vector<PickSummary> SummarizePicks(const Report& report);
 // Panels F1 and mean uncertainty over validations, one curve per strategy ×
 // segmentation (evaluation/plot.h).
 std::string ToSvg(const Report& report);
