@@ -19,6 +19,74 @@ double Ms(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::ti
 }
 }  // namespace
 
+namespace {
+
+// The largest planar group (mean normal length ≥ 0.9 of its count) whose
+// normal lies within 60° of prior; -1 if none.
+int LargestPlaneNear(const std::vector<Eigen::Vector3d>& sum, const std::vector<int>& count,
+                     const Eigen::Vector3d& prior) {
+  int best = -1;
+  for (std::size_t g = 0; g < sum.size(); ++g) {
+    if (count[g] == 0 || (best >= 0 && count[g] <= count[best])) continue;
+    const double len = sum[g].norm();
+    if (len < 0.9 * count[g] || (sum[g] / len).dot(prior) < std::cos(60.0 * M_PI / 180)) continue;
+    best = static_cast<int>(g);
+  }
+  return best;
+}
+
+// Share of the frame's points (every 7th) on the normal's side of the plane
+// through the group's mean point, 2 cm of noise allowed: a floor or a table
+// has nearly everything above it.
+double OneSided(const Frame& f, const std::vector<int>& label, int group, const Eigen::Vector3d& n) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (label[i] == group && f.points[i].allFinite()) c += f.points[i].cast<double>(), ++m;
+  if (m == 0) return 0;
+  c /= double(m);
+  std::size_t above = 0, all = 0;
+  for (std::size_t i = 0; i < f.points.size(); i += 7) {
+    if (!f.points[i].allFinite()) continue;
+    ++all;
+    above += n.dot(f.points[i].cast<double>() - c) > -0.02;
+  }
+  return all ? double(above) / double(all) : 0;
+}
+
+// World up from the largest planar group near each prior (PipelineOptions::up).
+Eigen::Vector3d EstimateUp(const Frame& f, const std::vector<int>& label, int groups,
+                           const std::vector<Eigen::Vector3d>& priors) {
+  std::vector<Eigen::Vector3d> sum(std::max(groups, 0), Eigen::Vector3d::Zero());
+  std::vector<int> count(sum.size(), 0);
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    if (label[i] < 0 || !f.normals[i].allFinite()) continue;
+    sum[label[i]] += f.normals[i].cast<double>();
+    count[label[i]] += 1;
+  }
+  // One plane per prior; where the priors disagree, a plane with (nearly)
+  // everything on its side beats one without, then the larger one wins.
+  Eigen::Vector3d up = priors.front();
+  int chosen = -1;
+  double chosen_side = 0;
+  for (const Eigen::Vector3d& prior : priors) {
+    const int g = LargestPlaneNear(sum, count, prior);
+    if (g < 0 || g == chosen) continue;
+    const Eigen::Vector3d n = sum[g].normalized();
+    if (chosen < 0) {
+      chosen = g, up = n;
+      if (priors.size() > 1) chosen_side = OneSided(f, label, g, n);
+      continue;
+    }
+    const double side = OneSided(f, label, g, n);
+    const bool a = chosen_side >= 0.95, b = side >= 0.95;
+    if (b > a || (a == b && count[g] > count[chosen])) chosen = g, up = n, chosen_side = side;
+  }
+  return up;
+}
+
+}  // namespace
+
 void SetLibraryDiagnostics(bool verbose) {
   internal::QuietPcl();  // its one-time setup must not undo what is set here
   pcl::console::setVerbosityLevel(verbose ? pcl::console::L_WARN : pcl::console::L_ALWAYS);
@@ -51,30 +119,15 @@ Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::
   if (o.up) {
     up = o.up->normalized();
   } else {
-    // Prior: an organized cloud is a camera frame (image up, X_WS·(0,−1,0));
-    // an unorganized one (laser scan, registered scene) is in SPEC's z-up world.
-    const Eigen::Vector3d prior =
-        cloud.organized() ? Eigen::Vector3d(cloud.X_WS.R * Eigen::Vector3d(0, -1, 0)) : Eigen::Vector3d::UnitZ();
-    const auto& lab = seg->patch.empty() ? seg->segment : seg->patch;
-    const int groups = seg->patch.empty() ? seg->segments : seg->patches;
-    std::vector<Eigen::Vector3d> sum(std::max(groups, 0), Eigen::Vector3d::Zero());
-    std::vector<int> count(sum.size(), 0);
-    for (std::size_t i = 0; i < lab.size(); ++i) {
-      if (lab[i] < 0 || !frame->normals[i].allFinite()) continue;
-      sum[lab[i]] += frame->normals[i].cast<double>();
-      count[lab[i]] += 1;
-    }
-    up = prior;
-    int best = 0;
-    for (std::size_t g = 0; g < sum.size(); ++g) {
-      if (count[g] <= best) continue;
-      const double len = sum[g].norm();
-      if (len < 0.9 * count[g]) continue;  // not planar enough
-      Eigen::Vector3d n = sum[g] / len;
-      if (n.dot(prior) < std::cos(60.0 * M_PI / 180)) continue;
-      best = count[g];
-      up = n;
-    }
+    // Priors: an organized cloud is a camera frame (image up, X_WS·(0,−1,0));
+    // an unorganized one (laser scan, registered scene) is in SPEC's z-up
+    // world. An organized cloud without a sensor pose may be either (points
+    // already turned into a z-up world frame), so it gets both priors.
+    std::vector<Eigen::Vector3d> priors;
+    if (cloud.organized()) priors.push_back(cloud.X_WS.R * Eigen::Vector3d(0, -1, 0));
+    if (!cloud.organized() || cloud.X_WS.R.isIdentity(0)) priors.push_back(Eigen::Vector3d::UnitZ());
+    up = EstimateUp(*frame, seg->patch.empty() ? seg->segment : seg->patch,
+                              seg->patch.empty() ? seg->segments : seg->patches, priors);
   }
   out.up = up;
   auto prims = ExtractPrimitives(*frame, *seg, o.primitives, up);

@@ -290,5 +290,27 @@ TEST(RealDataTest, UnorganizedScanFindsZUp) {
   EXPECT_GT(p->up.z(), std::cos(10.0 * M_PI / 180)) << p->up.transpose();
 }
 
+// The same Kinect frame in its camera frame and turned into a z-up world
+// frame (points rotated, no sensor pose: x forward, z up): --up auto follows
+// the rotation, so the table is up in both.
+TEST(RealDataTest, UpFollowsAFrameTurnedIntoAZUpWorld) {
+  const std::string file = kShared + "/mosd/learn0.pcd";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " missing";
+  auto cloud = LoadCloud(file);
+  ASSERT_TRUE(cloud.ok()) << cloud.message();
+  ASSERT_TRUE(cloud->organized());
+  auto camera = Perceive(*cloud, DefaultOptions());
+  ASSERT_TRUE(camera.ok()) << camera.message();
+  EXPECT_GT(camera->up.dot(Eigen::Vector3d(0, -1, 0)), std::cos(60.0 * M_PI / 180)) << camera->up.transpose();
+  Eigen::Matrix3d R;  // optical (x right, y down, z forward) → world (x forward, y left, z up)
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Cloud turned = *cloud;
+  for (auto& p : turned.points) p = (R.cast<float>() * p).eval();
+  auto world = Perceive(turned, DefaultOptions());
+  ASSERT_TRUE(world.ok()) << world.message();
+  EXPECT_GT(world->up.dot(R * camera->up), std::cos(3.0 * M_PI / 180)) << world->up.transpose();
+  EXPECT_GT(world->up.z(), std::cos(60.0 * M_PI / 180)) << world->up.transpose();
+}
+
 }  // namespace
 }  // namespace afford::perception

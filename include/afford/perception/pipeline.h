@@ -26,6 +26,10 @@ struct PipelineOptions {
   // 60° of a prior, else the prior: for organized clouds the sensor's image-up
   // direction (X_WS · (0,−1,0), the optical-frame convention of PCD/Kinect
   // data), for unorganized ones (laser scans, registered scenes) SPEC's +z.
+  // An organized cloud without a sensor rotation (X_WS.R = I) gets both
+  // priors, as its points may already be in a z-up world frame; where their
+  // planes differ, the one with ≥ 95 % of the points on its side (a floor, a
+  // table) wins, then the larger.
   std::optional<Eigen::Vector3d> up;
   // Labels of input points: each input point takes the segment and primitive
   // of the processed point that stands for it (Frame::of_input).
