@@ -148,7 +148,16 @@ Status Session::Impl::ResolvePoses(const Oac& o, std::size_t pi, const RunReques
     if (q.poses.size() != hands)
       return Fail(o.name, " takes ", hands, hands == 1 ? " pose" : " poses", ", got ", q.poses.size());
     *X = q.poses;
-    for (const auto& P : q.poses) idx->push_back(NearestSample(f.sampling(pi), P));
+    if (!q.pose_indices.empty()) {
+      if (q.pose_indices.size() != hands) return Fail("pose_indices: expected ", hands, ", got ", q.pose_indices.size());
+      for (std::size_t j : q.pose_indices)
+        if (j >= f.sampling(pi).size())
+          return Fail("pose_indices: sample ", j, " is not in primitive ", f.primitive(pi).id, "'s ",
+                      f.sampling(pi).size(), " samples");
+      *idx = q.pose_indices;
+    } else {
+      for (const auto& P : q.poses) idx->push_back(NearestSample(f.sampling(pi), P));
+    }
     if (hands == 2 && (*idx)[0] == (*idx)[1]) return Fail("the two poses are at the same sample");
     const auto r = hands == 2 ? vs->reach().Check(q.poses[0], q.poses[1]) : vs->reach().Check(q.poses[0]);
     if (!r.reachable) return Fail("the pose", hands == 2 ? " pair" : "", " is unreachable from the robot base: ", r.reason);

@@ -186,6 +186,49 @@ TEST_F(ExecuteTest, RefusalsWriteNothingAndForceRunsAnyway) {
   EXPECT_EQ(Counts(*mem), std::make_pair(before.first + 1, before.second + 1));
 }
 
+// A run given poses and their samples is judged at those samples, not at the
+// samples nearest the poses: two samples can share one pose (a polygon's
+// corner, sampled from both of its edges) and differ in belief.
+TEST_F(ExecuteTest, PosesWithTheirSamplesAreJudgedAtThoseSamples) {
+  auto mem = memory::Memory::Open(db_);
+  const Library lib = Lib();
+  auto s = Session::Open(&*mem, scene_, world_, &lib);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ProposalOptions po;
+  po.primitive_id = 1;
+  po.oacs = {"push-away"};
+  auto groups = s->Propose(po);
+  ASSERT_TRUE(groups.ok()) << groups.message();
+  ASSERT_FALSE(groups->empty());
+  ASSERT_FALSE(groups->front().proposals.empty());
+  const Proposal& best = groups->front().proposals.front();
+  const auto& f = s->fused();
+  const std::size_t pi = static_cast<std::size_t>(f.PrimitiveIndex(1));
+  const belief::Field* e = f.Field(f.hierarchy().Find("Push"), pi);
+  std::size_t low = 0;  // a sample of the same face where Push's precondition fails
+  while (low < f.sampling(pi).size() && e->b[low] + 0.5f * (1 - e->b[low] - e->d[low]) >= 0.5f) ++low;
+  ASSERT_LT(low, f.sampling(pi).size());
+  const auto before = Counts(*mem);
+  RunRequest q;
+  q.oac = "push-away";
+  q.primitive_id = 1;
+  q.poses = best.X;
+  q.pose_indices = {low};
+  auto refused = s->Run(q);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("at pose " + std::to_string(low) + " "), std::string::npos) << refused.message();
+  q.pose_indices = {999999};
+  auto bad = s->Run(q);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("pose_indices: sample 999999 is not in primitive 1"), std::string::npos)
+      << bad.message();
+  EXPECT_EQ(Counts(*mem), before);
+  q.pose_indices = best.poses;
+  auto ran = s->Run(q);
+  ASSERT_TRUE(ran.ok()) << ran.message();
+  EXPECT_EQ(ran->pose_indices, best.poses);
+}
+
 TEST_F(ExecuteTest, AnOacAddedByAFileAloneIsProposedAndExecuted) {
   json j = json::parse(*ReadFile(DataDir() + "/oacs/push-away.json"));
   j["name"] = "nudge";
