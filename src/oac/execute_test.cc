@@ -187,8 +187,8 @@ TEST_F(ExecuteTest, RefusalsWriteNothingAndForceRunsAnyway) {
 }
 
 // A run given poses and their samples is judged at those samples, not at the
-// samples nearest the poses: two samples can share one pose (a polygon's
-// corner, sampled from both of its edges) and differ in belief.
+// samples nearest the poses (a proposal's pose on a bar is turned square to
+// its mount, so its nearest sample can be another one).
 TEST_F(ExecuteTest, PosesWithTheirSamplesAreJudgedAtThoseSamples) {
   auto mem = memory::Memory::Open(db_);
   const Library lib = Lib();

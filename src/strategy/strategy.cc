@@ -244,7 +244,7 @@ Result<Step> Context::Execute(const Choice& c, const std::map<std::string, doubl
   q.primitive_id = c.primitive;
   q.proposal = static_cast<long>(c.proposal.rank);
   q.poses = poses.empty() ? c.proposal.X : poses;  // explicit: the rank depends on Propose's top_k
-  if (poses.empty()) q.pose_indices = c.proposal.poses;  // a pose can be two samples
+  if (poses.empty()) q.pose_indices = c.proposal.poses;  // a squared pose's nearest sample may be another
   q.parameters = parameters;
   q.force = force;
   auto r = session_->Run(q);

@@ -44,10 +44,10 @@ struct RunRequest {
   int primitive_id = 0;
   long proposal = 0;                        // index into Propose()'s proposals for (oac, primitive), < top_k
   std::vector<sim::RigidPose> poses;        // non-empty: use these instead of a proposal
-  // With poses: the samples they are (a proposal's `poses`); empty: the
-  // nearest samples. Two samples can share a pose (a polygon's corner, sampled
-  // from both edges) and still differ in belief, so a caller that knows the
-  // sample passes it.
+  // With poses: the samples they stand for (a proposal's `poses`); empty:
+  // the nearest samples. A proposal's pose on a bar is turned square to the
+  // panel it is mounted on, so its nearest sample can be another one with
+  // another belief; a caller that knows the samples passes them.
   std::vector<std::size_t> pose_indices;
   std::map<std::string, double> parameters; // overrides, within range
   bool force = false;                       // run even when a precondition fails
