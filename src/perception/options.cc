@@ -101,6 +101,7 @@ Status PrimitiveOptions::Validate() const {
   if (!pos(thin_band)) return Fail("primitives.thin_band: expected > 0 (m)");
   if (!pos(thin_noise_factor)) return Fail("primitives.thin_noise_factor: expected > 0");
   if (!(thin_plane_ratio >= 1) || !std::isfinite(thin_plane_ratio)) return Fail("primitives.thin_plane_ratio: expected >= 1");
+  if (!(thin_wrap > 0 && thin_wrap <= 2 * M_PI)) return Fail("primitives.thin_wrap: expected an angle in (0, 2π] (rad)");
   if (!(thin_plane_rim >= 0 && thin_plane_rim <= 1)) return Fail("primitives.thin_plane_rim: expected [0, 1]");
   if (thin_plane_parts < 1) return Fail("primitives.thin_plane_parts: expected >= 1, got ", thin_plane_parts);
   if (!(thin_elongation >= 0) || !std::isfinite(thin_elongation)) return Fail("primitives.thin_elongation: expected >= 0");

@@ -166,6 +166,7 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Num("thin_elongation", &p.thin_elongation);
         r.Num("thin_noise_factor", &p.thin_noise_factor);
         r.Num("thin_plane_ratio", &p.thin_plane_ratio);
+        r.Num("thin_wrap", &p.thin_wrap);
         r.Bool("thin_planes", &p.thin_planes);
         r.Int("thin_plane_parts", &p.thin_plane_parts);
         r.Num("thin_plane_rim", &p.thin_plane_rim);
@@ -244,7 +245,7 @@ std::string PresetToJson(const PipelineOptions& o) {
                      {"thin_cylinders", q.thin_cylinders}, {"thin_min_radius", q.thin_min_radius},
                      {"thin_max_radius", q.thin_max_radius}, {"thin_band", q.thin_band},
                      {"thin_elongation", q.thin_elongation}, {"thin_noise_factor", q.thin_noise_factor},
-                     {"thin_plane_ratio", q.thin_plane_ratio},
+                     {"thin_plane_ratio", q.thin_plane_ratio}, {"thin_wrap", q.thin_wrap},
                      {"thin_planes", q.thin_planes}, {"thin_plane_parts", q.thin_plane_parts},
                      {"thin_plane_rim", q.thin_plane_rim}, {"concave_boundary", q.concave_boundary},
                      {"hull_alpha", q.hull_alpha}, {"seed", q.seed}};

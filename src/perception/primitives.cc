@@ -889,6 +889,23 @@ bool RefineCylinder(const Context& cx, const std::vector<int>& idx, Model* m) {
   return true;
 }
 
+// The angle (rad) the points wrap around cylinder m's axis: 2π less the
+// largest gap between their angles about it.
+double ArcSpan(const Context& cx, const Model& m, const std::vector<int>& points) {
+  if (points.size() < 2) return 0;
+  const Vec3 u = m.a.unitOrthogonal(), w = m.a.cross(u);
+  std::vector<double> phi;
+  phi.reserve(points.size());
+  for (int i : points) {
+    const Vec3 v = cx.f.points[i].cast<double>() - m.c;
+    phi.push_back(std::atan2(v.dot(w), v.dot(u)));
+  }
+  std::sort(phi.begin(), phi.end());
+  double gap = 2 * M_PI - (phi.back() - phi.front());
+  for (std::size_t k = 1; k < phi.size(); ++k) gap = std::max(gap, phi[k] - phi[k - 1]);
+  return 2 * M_PI - gap;
+}
+
 // Checks and refines one hypothesis against the whole pool: its largest
 // connected set of inliers, geometric refinement, radius and length limits.
 bool AcceptThinCylinder(const Context& cx, const std::vector<int>& pool, Model best, Fitted* out) {
@@ -932,9 +949,11 @@ bool AcceptThinCylinder(const Context& cx, const std::vector<int>& pool, Model b
   if (rms_n > limit) return false;
   // Curvature must be observed: one plane through the inliers fits them
   // markedly worse (a wide, flat stretch or two blended faces fit a large
-  // radius about as well as a plane).
+  // radius about as well as a plane), or the inliers wrap around the axis
+  // by thin_wrap or more (on a 2 cm voxel grid a 2.5 cm pipe's centroids are
+  // smeared enough that a plane fits them only 1.37× worse).
   Model plane;
-  if (FitPlane(cx, in, &plane)) {
+  if (FitPlane(cx, in, &plane) && ArcSpan(cx, best, in) < cx.o.thin_wrap) {
     double sp = 0;
     for (int i : in) { const double e = Distance(plane, cx.f.points[i].cast<double>()); sp += e * e; }
     const double plane_rms = std::sqrt(sp / static_cast<double>(in.size()));

@@ -148,11 +148,12 @@ TEST(SimPerceptionTest, WalkmanPipeRegisteredViews) {
   ExpectPipeCylinder(s, FindCylinder(s.world, "T1_tube"));
 }
 
+// The pipe rests on two stands (DECISIONS 29). In the registered cloud of the
+// four views region growing cuts it into some thirty small segments and joins
+// part of it to a stand; the thin-cylinder pass finds it, accepted because its
+// inliers wrap 136° around the axis (a plane fits its 2 cm voxel centroids
+// only 1.37× worse than the cylinder, under thin_plane_ratio).
 TEST(SimPerceptionTest, ClearPathPipeRegisteredViews) {
-  // Since the pipe rests on two stands (DECISIONS 29) its points join the
-  // stands' segment in the registered cloud of the four views, and no
-  // primitive is the pipe's (docs/STRATEGIES.md, clear-path outcome).
-  GTEST_SKIP() << "known gap (issue 10): the ø 5 cm pipe on its stands merges with them in the registered clear-path cloud";
   Simulated s = Perceive("clear-path", "");
   ExpectPipeCylinder(s, FindCylinder(s.world, "pipe_tube"));
 }

@@ -71,6 +71,9 @@ struct PrimitiveOptions {
   // ... and when one plane through its inliers has ≥ thin_plane_ratio × its
   // residual RMS (the curvature is seen, not a flat stretch fitted by a large radius).
   double thin_plane_ratio = 1.4;
+  // ... or when its inliers wrap around the axis by this angle or more (rad;
+  // 120°: a third of the circle).
+  double thin_wrap = 2 * M_PI / 3;
   // fit: thin parts in one plane (a hand wheel's rim and spokes, a grille)
   // that the segmentation breaks into segments too small for a primitive: a
   // RANSAC plane over a connected cluster of the points no primitive explains
