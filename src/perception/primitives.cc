@@ -805,6 +805,17 @@ std::array<long, 3> CellOf(const Eigen::Vector3f& p, double cell) {
           static_cast<long>(std::floor(p.z() / cell))};
 }
 
+// Calls f(key) for the 27 cells around c (c itself included) until f
+// returns true; whether it did.
+template <class F>
+bool AnyNeighbourCell(const std::array<long, 3>& c, F&& f) {
+  for (long dx = -1; dx <= 1; ++dx)
+    for (long dy = -1; dy <= 1; ++dy)
+      for (long dz = -1; dz <= 1; ++dz)
+        if (f(CellKey(c[0] + dx, c[1] + dy, c[2] + dz))) return true;
+  return false;
+}
+
 std::vector<std::vector<int>> Clusters(const Context& cx, const std::vector<int>& idx) {
   if (idx.empty()) return {};
   const double cell = cx.o.cluster_tolerance;
@@ -821,14 +832,13 @@ std::vector<std::vector<int>> Clusters(const Context& cx, const std::vector<int>
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
   for (std::size_t c = 0; c < cells.size(); ++c)
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dz = -1; dz <= 1; ++dz) {
-          auto it = id.find(CellKey(cells[c][0] + dx, cells[c][1] + dy, cells[c][2] + dz));
-          if (it == id.end()) continue;
-          const int a = find(static_cast<int>(c)), b = find(it->second);
-          if (a != b) parent[std::max(a, b)] = std::min(a, b);
-        }
+    AnyNeighbourCell(cells[c], [&](long key) {
+      auto it = id.find(key);
+      if (it == id.end()) return false;
+      const int a = find(static_cast<int>(c)), b = find(it->second);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      return false;
+    });
   std::vector<int> part(cells.size(), -1);
   std::vector<std::vector<int>> out;
   for (std::size_t k = 0; k < idx.size(); ++k) {
@@ -1105,12 +1115,8 @@ class NearExplained {
       }
   }
   bool operator()(int i) const {
-    const auto c = CellOf(cx_.f.points[i], cx_.o.cluster_tolerance);
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dz = -1; dz <= 1; ++dz)
-          if (cells_.count(CellKey(c[0] + dx, c[1] + dy, c[2] + dz))) return true;
-    return false;
+    return AnyNeighbourCell(CellOf(cx_.f.points[i], cx_.o.cluster_tolerance),
+                            [&](long key) { return cells_.count(key) > 0; });
   }
 
  private:
