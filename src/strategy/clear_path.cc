@@ -55,8 +55,9 @@ struct Settled {
 struct Target {
   int primitive = 0;
   const Removal* how = nullptr;
-  double e = 0, distance = 0;
+  double e = 0, distance = 0, key = 0;
 };
+constexpr double kLiftFirst = 0.05;  // m
 
 // Best E per primitive of an OAC's proposals (those `how` accepts), as the
 // belief has it.
@@ -92,9 +93,12 @@ Result<std::optional<Target>> Closest(Context& c, const Corridor& corridor, cons
       if (given_up) continue;
       const Eigen::Vector3d d = p.box.center - c.start().t;
       const double dist = Eigen::Vector2d(d.x(), d.y()).norm();
-      // Closest first; on one primitive, the affordance with the higher E.
-      if (!best || dist < best->distance - 1e-9 || (best->primitive == p.id && it->second > best->e))
-        best = Target{p.id, how, it->second, dist};
+      // Closest first, a Lift up to kLiftFirst farther before a Push (a
+      // lifted obstacle leaves the corridor; a pushed one may only slide
+      // along it); on one primitive, the affordance with the higher E.
+      const double key = dist - (how == &kLift ? kLiftFirst : 0);
+      if (!best || key < best->key - 1e-9 || (best->primitive == p.id && it->second > best->e))
+        best = Target{p.id, how, it->second, dist, key};
     }
   }
   return best;

@@ -138,11 +138,10 @@ TEST(StrategyTest, ValveSolidWheelIsTurnedByProposedPairs) {
 
 // What clear-path achieves on the bundled world (docs/STRATEGIES.md): the
 // fixed box's Push is refuted and the box stays; the chair's Push is
-// confirmed and the chair is pushed; the pipe is acted on. The pipe is pushed
-// off its stands rather than lifted away (perceived merged with the stands,
-// its Lift is refuted) — asserted as what happens, not hidden; the memory
-// rebuilds to the belief the run reported.
-TEST(StrategyTest, ClearPathRefutesTheFixedBoxAndPushesTheChair) {
+// confirmed and the chair is pushed; the pipe is lifted away (a Lift up to
+// 5 cm farther goes before a Push); the memory rebuilds to the belief the
+// run reported.
+TEST(StrategyTest, ClearPathLiftsThePipeRefutesTheFixedBoxAndPushesTheChair) {
   const Report r = RunScenario("clear-path");
   const Step* box = Find(r, "validate-push", "fixed_box");
   ASSERT_NE(box, nullptr) << r.summary;
@@ -156,9 +155,13 @@ TEST(StrategyTest, ClearPathRefutesTheFixedBoxAndPushesTheChair) {
   EXPECT_GT(chair->e_after, chair->e_before);
   ASSERT_NE(Find(r, "push-away", "chair"), nullptr) << r.summary;
   EXPECT_GT(r.bodies.at("chair").moved, 0.05);
-  bool pipe = false;
-  for (const auto& s : r.steps) pipe |= Touches(s, "pipe");
-  EXPECT_TRUE(pipe) << r.summary;
+  // The pipe is lifted away (thesis §7.3.2): validate-lift confirmed on the
+  // pipe's cylinder, then remove carries it out of the corridor.
+  const Step* lifted = nullptr;
+  for (const auto& s : r.steps)
+    if (!lifted && s.oac == "remove" && s.outcome == "success" && Touches(s, "pipe")) lifted = &s;
+  ASSERT_NE(lifted, nullptr) << r.summary;
+  EXPECT_GT(r.bodies.at("pipe").moved, 0.3);
   // An execution follows a confirmed validation of the same primitive; every
   // step says why it was chosen; each perception is taken from the start base.
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
