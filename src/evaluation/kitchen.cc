@@ -13,6 +13,7 @@
 #include <random>
 #include <thread>
 
+#include "afford/belief/belief.h"
 #include "afford/evaluation/plot.h"
 #include "afford/evaluation/synthetic.h"
 #include "afford/fusion/fusion.h"
@@ -205,13 +206,13 @@ Score ScoreScene(const fusion::FusedScene& f, int node, const Scene& s) {
   return r;
 }
 
-// Shared outcome cache of one scene: (prim, pose) → outcome.
 // A grasp's outcome and the body it acted on.
 struct Known {
   sim::Outcome outcome = sim::Outcome::kInconclusive;
   std::string body;
 };
 
+// Shared outcome cache of one scene: (prim, pose) → what the grasp there gave.
 class OutcomeCache {
  public:
   bool Find(PoseRef p, Known* k) {
@@ -627,7 +628,7 @@ std::vector<PickSummary> SummarizePicks(const Report& r) {
       m.other += p.kind == "other";
       m.confirmed += p.outcome == "confirmed";
       m.inconclusive += p.outcome == "inconclusive";
-      m.e_mean += p.b + 0.5 * p.u;
+      m.e_mean += belief::Expected(belief::MassD{p.b, p.d});
       m.u_mean += p.u;
       prims.push_back(p.primitive);
     }

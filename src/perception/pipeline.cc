@@ -17,9 +17,6 @@ namespace {
 double Ms(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
-}  // namespace
-
-namespace {
 
 // The largest planar group (mean normal length ≥ 0.9 of its count) whose
 // normal lies within 60° of prior; -1 if none.
@@ -127,7 +124,7 @@ Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::
     if (cloud.organized()) priors.push_back(cloud.X_WS.R * Eigen::Vector3d(0, -1, 0));
     if (!cloud.organized() || cloud.X_WS.R.isIdentity(0)) priors.push_back(Eigen::Vector3d::UnitZ());
     up = EstimateUp(*frame, seg->patch.empty() ? seg->segment : seg->patch,
-                              seg->patch.empty() ? seg->segments : seg->patches, priors);
+                    seg->patch.empty() ? seg->segments : seg->patches, priors);
   }
   out.up = up;
   auto prims = ExtractPrimitives(*frame, *seg, o.primitives, up);

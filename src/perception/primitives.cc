@@ -964,11 +964,8 @@ bool AcceptThinCylinder(const Context& cx, const std::vector<int>& pool, Model b
   // smeared enough that a plane fits them only 1.37× worse).
   Model plane;
   if (FitPlane(cx, in, &plane) && ArcSpan(cx, best, in) < cx.o.thin_wrap) {
-    double sp = 0;
-    for (int i : in) { const double e = Distance(plane, cx.f.points[i].cast<double>()); sp += e * e; }
-    const double plane_rms = std::sqrt(sp / static_cast<double>(in.size()));
     const double rms = std::sqrt(ss / static_cast<double>(in.size()));
-    if (plane_rms < cx.o.thin_plane_ratio * rms) return false;
+    if (Rms(cx, plane, in) < cx.o.thin_plane_ratio * rms) return false;
   }
   out->m = best;
   out->inliers = std::move(in);
@@ -1180,10 +1177,11 @@ void ThinPlanes(const Context& cx, const Segmentation& seg, const std::vector<in
   const NearExplained near(cx, explained);
   std::mt19937 rng(cx.o.seed);
   std::vector<std::vector<int>> work = Clusters(cx, pool);
-  for (int peeled = 0; !work.empty() && peeled < 64; ++peeled) {
+  for (int peeled = 0; !work.empty() && peeled < 64;) {
     std::vector<int> idx = std::move(work.back());
     work.pop_back();
-    if (static_cast<int>(idx.size()) < cx.o.min_inliers) { --peeled; continue; }
+    if (static_cast<int>(idx.size()) < cx.o.min_inliers) continue;
+    ++peeled;  // a RANSAC attempt on a cluster large enough
     Fitted f;
     if (!RansacPlane(cx, idx, &rng, &f)) continue;
     std::sort(f.inliers.begin(), f.inliers.end());

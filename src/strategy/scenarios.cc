@@ -109,6 +109,7 @@ Status Valve(Context& c) {
   return c.Finish(ok, Fmt("valve turned %.0f° in total", *turned * 180 / M_PI) + " over " +
                           std::to_string(c.attempts()) + " bi-turn(s)" + (ok ? "" : "; last: " + last));
 }
+
 // Door (thesis Fig. 7.24): validate Lean on both leaves; a locked leaf
 // holds, a free one gives way. The leaves are the two nearest surfaces that
 // afford Lean; when perception found one (coplanar leaves meet with a gap
