@@ -82,9 +82,9 @@ class Perception(unittest.TestCase):
         per = afford.perceive(pts)
         self.assertEqual(per.primitives.to_json(), self.from_file.primitives.to_json())
         np.testing.assert_array_equal(per.segment_of_point, self.from_file.segment_of_point)
-        # Unorganized (N, 3): region growing is taken instead, with a note.
+        # Unorganized (N, 3): the graph segmentation is taken instead, with a note.
         flat = afford.perceive(pts.reshape(-1, 3)[::4], up=self.from_file.up)
-        self.assertIn("region", flat.note)
+        self.assertIn("graph", flat.note)
         self.assertGreater(len(flat.primitives), 0)
 
     def test_bad_arrays(self):

@@ -88,9 +88,11 @@ int BenchPerception(int argc, char** argv) {
   if (!setup) return cli::Fail(setup.message());
   if (setup->options.only.empty()) setup->options.only = ThesisAffordances();
   setup->options.bimanual = false;
+  setup->options.keep_fields = false;  // statistics only, as detect
   auto base_setup = common.Resolve();
   base_setup->options.only = setup->options.only;
   base_setup->options.bimanual = false;
+  base_setup->options.keep_fields = false;
   base_setup->options.threads = 1;
 
   namespace fs = std::filesystem;

@@ -49,6 +49,7 @@ int Detect(int argc, char** argv) {
     if (setup->options.only.empty()) setup->options.only = ThesisAffordances();
     setup->options.bimanual = false;
   }
+  setup->options.keep_fields = free_space;  // the table and JSON need statistics only
 
   double load_ms = 0;
   auto cloud = pa.Load(files, &load_ms);

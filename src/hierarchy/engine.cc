@@ -728,9 +728,12 @@ void Evaluator::EvaluateInto(const geometry::Primitive& p, const sampling::Sampl
     }
   }
   out.extents_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // Fields that are neither kept nor read by the pair stage stay in the
+  // blocks' scratch memory: no (N) arrays to allocate and fill.
+  const bool materialise = options_.keep_fields || options_.bimanual;
   for (int k : prog.pose.nodes) {
-    out.fields[k].b.resize(N);
-    out.fields[k].d.resize(N);
+    out.fields[k].b.resize(materialise ? N : 0);
+    out.fields[k].d.resize(materialise ? N : 0);
   }
   RunStages(p, s, evidence, &out, /*compute=*/true);
 }
@@ -1057,6 +1060,7 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
   std::vector<TopEntry> topbuf(nb * P * std::size_t(std::max(best, 1)));
   std::vector<int> topn(nb * P, 0);
   const float up[3] = {float(options_.up[0]), float(options_.up[1]), float(options_.up[2])};
+  const bool in_fields = !compute || P == 0 || out->fields[pose_nodes[0]].size() == N;
   // Evaluate every block (composition + evidence) and collect statistics.
 #pragma omp parallel num_threads(threads) if (threads > 1 && nb >= kMinParallelBlocks)
   {
@@ -1066,8 +1070,9 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
     for (std::ptrdiff_t bi = 0; bi < std::ptrdiff_t(nb); ++bi) {
       const std::size_t first = std::size_t(bi) * kBlock, n = std::min(kBlock, N - first);
       if (compute) {
-        // Node results are written straight into the output fields.
-        for (int k : pose_nodes) {
+        // Node results are written straight into the output fields (if any).
+        for (std::size_t q = 0; in_fields && q < P; ++q) {
+          const int k = pose_nodes[q];
           ws.pb[std::size_t(prog.pose.node_slot[k])] = out->fields[k].b.data() + first;
           ws.pd[std::size_t(prog.pose.node_slot[k])] = out->fields[k].d.data() + first;
         }
@@ -1084,8 +1089,9 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
       }
       for (std::size_t q = 0; q < P; ++q) {
         const int k = pose_nodes[q];
-        const float* fb = out->fields[k].b.data() + first;
-        const float* fd = out->fields[k].d.data() + first;
+        const int slot = prog.pose.node_slot[k];
+        const float* fb = in_fields ? out->fields[k].b.data() + first : ws.B(slot);
+        const float* fd = in_fields ? out->fields[k].d.data() + first : ws.D(slot);
         TopK top{best, 0, topbuf.data() + (std::size_t(bi) * P + q) * std::size_t(std::max(best, 1))};
         BlockStats(fb, fd, n, std::uint32_t(first), nullptr, nullptr, ws.e.data(), &acc[std::size_t(bi) * P + q], &top);
         topn[std::size_t(bi) * P + q] = top.n;

@@ -20,6 +20,7 @@ afford_add_library(perception
     registration.cc
     labelled.cc  # segments from given point labels (include/afford/perception/labelled.h)
     organized.cc
+    graph.cc  # the k-NN graph and the "graph" segmentation of unorganized clouds
     segmentation.cc
     primitives.cc
     pipeline.cc

@@ -32,6 +32,8 @@ Status PreprocessOptions::Validate() const {
   if (normal_window < 1 || normal_window > 32)
     return Fail("preprocess.normal_window: expected 1..32, got ", normal_window);
   if (knn < 3) return Fail("preprocess.knn: expected >= 3, got ", knn);
+  if (!(unorganized_leaf >= 0) || !std::isfinite(unorganized_leaf))
+    return Fail("preprocess.unorganized_leaf: expected a number >= 0, got ", unorganized_leaf);
   if (!(max_depth_change > 0)) return Fail("preprocess.max_depth_change: expected > 0");
   if (!(noise_factor >= 0) || !std::isfinite(noise_factor)) return Fail("preprocess.noise_factor: expected >= 0");
   if (!(min_tolerance > 0) || !std::isfinite(min_tolerance)) return Fail("preprocess.min_tolerance: expected > 0 (m)");
@@ -42,6 +44,7 @@ Status PreprocessOptions::Validate() const {
 std::string_view ToString(SegmentationMethod m) {
   switch (m) {
     case SegmentationMethod::kOrganized: return "organized";
+    case SegmentationMethod::kGraph: return "graph";
     case SegmentationMethod::kLccp: return "lccp";
     case SegmentationMethod::kRegion: return "region";
     case SegmentationMethod::kEuclidean: return "euclidean";
@@ -52,11 +55,12 @@ std::string_view ToString(SegmentationMethod m) {
 
 Result<SegmentationMethod> SegmentationMethodFromString(std::string_view s) {
   if (s == "organized") return SegmentationMethod::kOrganized;
+  if (s == "graph") return SegmentationMethod::kGraph;
   if (s == "lccp") return SegmentationMethod::kLccp;
   if (s == "region") return SegmentationMethod::kRegion;
   if (s == "euclidean") return SegmentationMethod::kEuclidean;
   if (s == "none") return SegmentationMethod::kNone;
-  return Fail("segmentation '", s, "': expected organized, lccp, region, euclidean or none");
+  return Fail("segmentation '", s, "': expected organized, graph, lccp, region, euclidean or none");
 }
 
 Status SegmentationOptions::Validate() const {
@@ -65,6 +69,10 @@ Status SegmentationOptions::Validate() const {
   if (!pos(neighbor_angle) || neighbor_angle > M_PI) return Fail("segmentation.neighbor_angle: expected (0, pi]");
   if (min_patch_cells < 1) return Fail("segmentation.min_patch_cells: expected >= 1");
   if (!pos(step_tolerance)) return Fail("segmentation.step_tolerance: expected > 0 (m)");
+  if (!pos(graph_angle) || graph_angle >= M_PI / 2) return Fail("segmentation.graph_angle: expected (0, pi/2)");
+  if (!(graph_curvature >= 0) || graph_curvature > 1) return Fail("segmentation.graph_curvature: expected [0, 1]");
+  if (!(graph_plane_distance >= 0) || !std::isfinite(graph_plane_distance))
+    return Fail("segmentation.graph_plane_distance: expected >= 0 (m; 0: no coplanar joining)");
   if (!(convex_tolerance >= 0)) return Fail("segmentation.convex_tolerance: expected >= 0");
   if (!pos(voxel_resolution) || !pos(seed_resolution) || seed_resolution < voxel_resolution)
     return Fail("segmentation.voxel_resolution/seed_resolution: expected 0 < voxel <= seed");

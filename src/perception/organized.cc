@@ -17,6 +17,7 @@
 #include <numeric>
 
 #include "afford/core/threads.h"
+#include "graph.h"
 
 namespace afford::perception::internal {
 
@@ -135,18 +136,6 @@ float GridNoise(const Frame& f) {
 
 namespace {
 
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int Find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void Join(int a, int b) {
-    a = Find(a); b = Find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 // The 4-neighbours of a grid cell (left, right, up, down), −1 off the grid.
 inline void GridNeighbors(int cell, int gw, int gh, int nb[4]) {

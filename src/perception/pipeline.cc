@@ -98,8 +98,8 @@ Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::
   }
   if (o.segmentation.method == SegmentationMethod::kOrganized &&
       !(cloud.organized() && o.preprocess.voxel_leaf == 0)) {
-    o.segmentation.method = SegmentationMethod::kRegion;
-    if (note) *note = "segmentation 'organized' needs an organized cloud without voxel grid; used 'region'";
+    o.segmentation.method = SegmentationMethod::kGraph;
+    if (note) *note = "segmentation 'organized' needs an organized cloud without voxel grid; used 'graph'";
   }
   using Clock = std::chrono::steady_clock;
   Perception out;

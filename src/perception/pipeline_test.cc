@@ -241,7 +241,7 @@ TEST(PipelineTest, SerialAndParallelGiveIdenticalResults) {
 
 TEST(PipelineTest, EverySegmentationMethodRuns) {
   const Cloud c = RenderScene(true, 4);
-  for (const char* m : {"organized", "lccp", "region", "euclidean", "none"}) {
+  for (const char* m : {"organized", "graph", "lccp", "region", "euclidean", "none"}) {
     PipelineOptions o = DefaultOptions();
     o.segmentation.method = *SegmentationMethodFromString(m);
     if (o.segmentation.method != SegmentationMethod::kOrganized) o.preprocess.voxel_leaf = 0.02;
@@ -280,15 +280,54 @@ TEST(PipelineTest, ThesisReferenceFindsTableAndBox) {
   EXPECT_GT(s.wov, 0.85);
 }
 
-TEST(PipelineTest, UnorganizedInputFallsBackFromOrganized) {
+// The same frame stored as one row: the default preset falls back to the
+// graph segmentation, which keeps the box apart from its table (a concave
+// contact) and the box's faces together (convex edges).
+TEST(PipelineTest, UnorganizedInputFallsBackToTheGraphSegmentation) {
   Cloud c = RenderScene(false, 6);
   c.width = static_cast<int>(c.size());
   c.height = 1;
   std::string note;
   auto p = Perceive(c, DefaultOptions(), &note);
   ASSERT_TRUE(p.ok()) << p.message();
-  EXPECT_NE(note.find("region"), std::string::npos);
+  EXPECT_NE(note.find("graph"), std::string::npos) << note;
   EXPECT_GE(p->primitives.size(), 2u);
+  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  EXPECT_GT(s.wov, 0.9);
+  EXPECT_GT(s.wov_objects, 0.8);
+  EXPECT_EQ(s.under_segmented, 0);
+}
+
+// A slab 3 cm high on a floor, both seen from above: their planes are
+// parallel, so the normals' angle alone would call the boundary flat; the
+// tangent-plane test parts them, while the floor around the slab stays one
+// segment.
+TEST(PipelineTest, GraphSegmentationPartsAStepBetweenParallelPlanes) {
+  Cloud c;
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.f, 0.0005f);
+  for (float x = -0.5f; x <= 0.5f; x += 0.005f)
+    for (float y = -0.5f; y <= 0.5f; y += 0.005f) {
+      const bool on_slab = std::abs(x) < 0.15f && std::abs(y) < 0.15f;
+      c.points.emplace_back(x, y, (on_slab ? 0.03f : 0.f) + noise(rng));
+      c.labels.push_back(on_slab ? 10 : 1);
+    }
+  for (float t = -0.15f; t <= 0.15f; t += 0.005f)  // the slab's sides
+    for (float z = 0.005f; z < 0.03f; z += 0.005f)
+      for (const Eigen::Vector2f& e : {Eigen::Vector2f(t, -0.15f), Eigen::Vector2f(t, 0.15f),
+                                      Eigen::Vector2f(-0.15f, t), Eigen::Vector2f(0.15f, t)}) {
+        c.points.emplace_back(e.x(), e.y(), z);
+        c.labels.push_back(10);
+      }
+  c.width = static_cast<int>(c.points.size());
+  c.height = 1;
+  c.X_WS.t = Eigen::Vector3d(0, 0, 1.5);  // the sensor above
+  auto p = Perceive(c, DefaultOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  EXPECT_EQ(s.under_segmented, 0);
+  EXPECT_EQ(s.over_segmented, 0);
+  EXPECT_GT(s.wov, 0.9);
 }
 
 TEST(PipelineTest, CropBoxRemovesPoints) {

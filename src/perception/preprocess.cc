@@ -1,40 +1,56 @@
 // preprocess.cc — crop, voxel grid / grid subsampling, normals.
 #include "afford/perception/preprocess.h"
 
-#include <pcl/features/normal_3d_omp.h>
+#include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
 
+#include "graph.h"
 #include "organized.h"
 
 namespace afford::perception {
 
 namespace {
 
+// k-NN normals: PCL's plane fit (computePointNormal) to each point and its k
+// nearest neighbours (PCL's NormalEstimation with k = knn − 1 others), kept
+// as the frame's k-NN graph for the "graph" segmentation.
 void KnnNormals(const PreprocessOptions& o, Frame* f) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
-  pc->resize(f->points.size());
-  for (std::size_t i = 0; i < f->points.size(); ++i)
-    (*pc)[i].getVector3fMap() = f->points[i];
-  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne(internal::Threads(o.threads));
-  ne.setInputCloud(pc);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  ne.setSearchMethod(tree);
-  ne.setKSearch(o.knn);
-  ne.setViewPoint(f->sensor_origin.x(), f->sensor_origin.y(), f->sensor_origin.z());
-  pcl::PointCloud<pcl::Normal> normals;
-  ne.compute(normals);
+  const int k = o.knn - 1;
+  f->neighbor_k = k;
+  f->neighbors = internal::KnnGraph(f->points, k, internal::Threads(o.threads));
+  pcl::PointCloud<pcl::PointXYZ> pc;
+  pc.resize(f->points.size());
+  for (std::size_t i = 0; i < f->points.size(); ++i) pc[i].getVector3fMap() = f->points[i];
   f->normals.resize(f->points.size());
-  for (std::size_t i = 0; i < f->points.size(); ++i) {
-    Eigen::Vector3f n = normals[i].getNormalVector3fMap();
-    if (!n.allFinite()) n.setConstant(std::numeric_limits<float>::quiet_NaN());
-    f->normals[i] = n;
+  f->curvature.assign(f->points.size(), 1.f);
+  const Eigen::Vector3f eye = f->sensor_origin;
+  const std::ptrdiff_t M = static_cast<std::ptrdiff_t>(f->points.size());
+#pragma omp parallel num_threads(internal::Threads(o.threads))
+  {
+    pcl::Indices idx;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < M; ++i) {
+      idx.assign(1, static_cast<int>(i));
+      for (int j = 0; j < k; ++j) {
+        const int b = f->neighbors[static_cast<std::size_t>(i) * k + j];
+        if (b >= 0) idx.push_back(b);
+      }
+      Eigen::Vector4f plane;
+      float curvature = 0;
+      Eigen::Vector3f n = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      if (idx.size() >= 3 && pcl::computePointNormal(pc, idx, plane, curvature) && plane.allFinite()) {
+        n = plane.head<3>();
+        if (n.dot(eye - f->points[i]) < 0) n = -n;
+        f->curvature[i] = curvature;
+      }
+      f->normals[i] = n;
+    }
   }
 }
 
@@ -97,9 +113,10 @@ Result<Frame> Preprocess(const Cloud& cloud, const PreprocessOptions& o) {
         f.of_input[i] = best;
       }
     }
-  } else if (o.voxel_leaf > 0) {
+  } else if (const double leaf = o.voxel_leaf > 0 ? o.voxel_leaf : (cloud.organized() ? 0 : o.unorganized_leaf);
+             leaf > 0) {
     // Voxel grid: centroid per occupied voxel, voxels in order of first appearance.
-    const double inv = 1.0 / o.voxel_leaf;
+    const double inv = 1.0 / leaf;
     std::unordered_map<std::uint64_t, int> voxel;
     voxel.reserve(n / 4 + 16);
     std::vector<Eigen::Vector3d> sum;

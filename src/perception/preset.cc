@@ -101,6 +101,7 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
       if (k == "preprocess") {
         auto& p = o.preprocess;
         r.Num("voxel_leaf", &p.voxel_leaf);
+        r.Num("unorganized_leaf", &p.unorganized_leaf);
         r.Int("grid_step", &p.grid_step);
         r.Enum("normals", &p.normals, NormalMethodFromString);
         r.Int("normal_window", &p.normal_window);
@@ -129,6 +130,9 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Int("min_patch_cells", &s.min_patch_cells);
         r.Num("convex_tolerance", &s.convex_tolerance);
         r.Num("step_tolerance", &s.step_tolerance);
+        r.Num("graph_angle", &s.graph_angle);
+        r.Num("graph_curvature", &s.graph_curvature);
+        r.Num("graph_plane_distance", &s.graph_plane_distance);
         r.Num("voxel_resolution", &s.voxel_resolution);
         r.Num("seed_resolution", &s.seed_resolution);
         r.Num("color_importance", &s.color_importance);
@@ -212,7 +216,7 @@ std::string PresetToJson(const PipelineOptions& o) {
   if (o.up) j["up"] = {o.up->x(), o.up->y(), o.up->z()};
   else j["up"] = "auto";
   const auto& p = o.preprocess;
-  j["preprocess"] = {{"voxel_leaf", p.voxel_leaf}, {"grid_step", p.grid_step},
+  j["preprocess"] = {{"voxel_leaf", p.voxel_leaf}, {"unorganized_leaf", p.unorganized_leaf}, {"grid_step", p.grid_step},
                      {"normals", std::string(ToString(p.normals))}, {"normal_window", p.normal_window},
                      {"knn", p.knn}, {"max_depth_change", p.max_depth_change},
                      {"noise_factor", p.noise_factor}, {"min_tolerance", p.min_tolerance}};
@@ -225,7 +229,9 @@ std::string PresetToJson(const PipelineOptions& o) {
   j["segmentation"] = {{"method", std::string(ToString(s.method))},
                        {"neighbor_distance", s.neighbor_distance}, {"neighbor_angle", s.neighbor_angle},
                        {"min_patch_cells", s.min_patch_cells}, {"convex_tolerance", s.convex_tolerance},
-                       {"step_tolerance", s.step_tolerance},
+                       {"step_tolerance", s.step_tolerance}, {"graph_angle", s.graph_angle},
+                       {"graph_curvature", s.graph_curvature},
+                       {"graph_plane_distance", s.graph_plane_distance},
                        {"voxel_resolution", s.voxel_resolution}, {"seed_resolution", s.seed_resolution},
                        {"color_importance", s.color_importance}, {"spatial_importance", s.spatial_importance},
                        {"normal_importance", s.normal_importance},

@@ -203,6 +203,7 @@ struct Context {
   const PrimitiveOptions& o;
   Vec3 eye;
   double tol1 = std::min<double>(o.distance_threshold, f.max_tolerance);  // m at 1 m
+  bool patches = false;  // the groups are smooth patches (organized and graph segmentations)
   double Tol(int i) const {
     const double z2 = (f.points[i].cast<double>() - eye).squaredNorm();
     return tol1 * std::max(1.0, z2);
@@ -464,13 +465,21 @@ bool RansacPlane(const Context& cx, const std::vector<int>& idx, std::mt19937* r
   return true;
 }
 
+std::vector<std::vector<int>> Clusters(const Context& cx, const std::vector<int>& idx);
+
 // Splits `idx` into 4-connected components on the image grid (continuity
-// `max_gap` m per m of range per cell); without a grid returns {idx}.
+// `max_gap` m per m of range per cell); without a grid, into the connected
+// parts of a cluster_tolerance voxel grid (Clusters) when the groups are
+// patches (the graph segmentation), else returns {idx}.
 std::vector<std::vector<int>> Components(const Context& cx, const std::vector<int>& idx,
                                          const std::vector<int>& cell_of) {
   std::vector<std::vector<int>> out;
   const Frame& f = cx.f;
-  if (!f.on_grid() || cell_of.empty()) { out.push_back(idx); return out; }
+  if (!f.on_grid() || cell_of.empty()) {
+    if (cx.patches) return Clusters(cx, idx);
+    out.push_back(idx);
+    return out;
+  }
   const int gw = f.grid_width, gh = f.grid_height;
   std::vector<int> local(f.grid.size(), -1);  // cell -> position in idx (sparse use)
   std::vector<int> touched;
@@ -1205,6 +1214,7 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
   Context cx{frame, o, frame.sensor_origin.cast<double>()};
   // Groups: patches when the segmentation has them (fit method), else segments.
   const bool use_patch = o.method == PrimitiveMethod::kFit && !seg.patch.empty();
+  cx.patches = use_patch;
   const std::vector<int>& lab = use_patch ? seg.patch : seg.segment;
   const int groups = use_patch ? seg.patches : seg.segments;
   std::vector<std::vector<int>> members(std::max(groups, 0));

@@ -285,9 +285,32 @@ TEST(RealDataTest, UnorganizedScanFindsZUp) {
   auto cloud = LoadCloud(file);
   ASSERT_TRUE(cloud.ok()) << cloud.message();
   ASSERT_FALSE(cloud->organized());
-  auto p = Perceive(*cloud, DefaultOptions());
+  std::string note;
+  auto p = Perceive(*cloud, DefaultOptions(), &note);
   ASSERT_TRUE(p.ok()) << p.message();
   EXPECT_GT(p->up.z(), std::cos(10.0 * M_PI / 180)) << p->up.transpose();
+  // The graph segmentation: about one segment per surface (PCL region
+  // growing, which it replaces here, made 2,622 segments of this scan).
+  EXPECT_NE(note.find("graph"), std::string::npos) << note;
+  EXPECT_LT(p->segments, 100);
+  // The floor is one plane: no other upward-facing plane of a quarter of its
+  // inliers or more lies within 10 cm of its height.
+  auto upward = [&](const geometry::Primitive& q) {
+    return q.plane() && q.plane()->normal.dot(p->up) > std::cos(10.0 * M_PI / 180);
+  };
+  int floor = -1;
+  for (std::size_t k = 0; k < p->primitives.size(); ++k)
+    if (upward(p->primitives[k]) &&
+        (floor < 0 || p->primitives[k].fit.inlier_count > p->primitives[floor].fit.inlier_count))
+      floor = static_cast<int>(k);
+  ASSERT_GE(floor, 0);
+  const auto& F = p->primitives[floor];
+  EXPECT_GT(F.fit.inlier_count, 3000u);
+  for (std::size_t k = 0; k < p->primitives.size(); ++k) {
+    const auto& q = p->primitives[k];
+    if (int(k) == floor || !upward(q) || 4 * q.fit.inlier_count < F.fit.inlier_count) continue;
+    EXPECT_GT(std::abs(q.plane()->offset - F.plane()->offset), 0.1) << "plane " << q.id << " is floor too";
+  }
 }
 
 // The same Kinect frame in its camera frame and turned into a z-up world

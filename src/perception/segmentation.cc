@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "graph.h"
 #include "organized.h"
 
 namespace afford::perception {
@@ -151,6 +152,8 @@ Result<Segmentation> Segment(const Frame& frame, const SegmentationOptions& o) {
         return Fail("segmentation 'organized' needs an organized cloud without voxel grid "
                     "(use lccp, region or euclidean)");
       return internal::OrganizedSegment(frame, o);
+    case SegmentationMethod::kGraph:
+      return internal::GraphSegment(frame, o);
     case SegmentationMethod::kLccp:
       return Lccp(frame, o);
     case SegmentationMethod::kRegion: return Region(frame, o);

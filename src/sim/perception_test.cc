@@ -14,6 +14,7 @@
 #include <map>
 
 #include "afford/hierarchy/engine.h"
+#include "afford/perception/metrics.h"
 #include "afford/perception/pipeline.h"
 #include "afford/perception/registration.h"
 #include "afford/sim/camera.h"
@@ -30,7 +31,8 @@ struct Simulated {
 
 // One head view ("" = every head view, registered as src/evaluation/kitchen.cc
 // does: perception::Register, 2 cm voxel grid, region segmentation, up = z).
-Simulated Perceive(const char* world_name, const char* view) {
+Simulated Perceive(const char* world_name, const char* view,
+                   perception::SegmentationMethod registered = perception::SegmentationMethod::kRegion) {
   auto w = World::Load(std::string(AFFORD_DATA_DIR) + "/worlds/" + world_name + ".xml");
   EXPECT_TRUE(w.ok()) << w.message();
   CaptureRequest q;
@@ -46,7 +48,7 @@ Simulated Perceive(const char* world_name, const char* view) {
   auto opts = perception::DefaultOptions();
   if (!cloud->organized()) {
     opts.preprocess.voxel_leaf = 0.02;
-    opts.segmentation.method = perception::SegmentationMethod::kRegion;
+    opts.segmentation.method = registered;
     opts.up = Eigen::Vector3d::UnitZ();
   }
   opts.threads = 1;
@@ -135,6 +137,38 @@ TEST(SimPerceptionTest, ClearPathFloorPipeAndBox) {
   EXPECT_GT(eval->results[0].stats[h->Find("Support")].above_half, 0u);
 
   ExpectPipeCylinder(s, FindCylinder(s.world, "pipe_tube"));
+}
+
+// Registered multi-view scenes (every head view, known poses): the graph
+// segmentation and region growing, scored against the world's body labels
+// (WOv over every labelled point, floor and walls included). Floors: the
+// graph's WOv measured on 2026-12-18 less 0.03 (RESULTS §10); region's is
+// printed beside it. Region is better only on the kitchen, where convexity
+// joins the worktop to the fronts below it (one carcass, several bodies).
+TEST(SimPerceptionTest, GraphSegmentationOfRegisteredScenesHoldsItsFloors) {
+  const std::map<std::string, double> floor = {
+      {"clear-path", 0.946}, {"walkman", 0.657}, {"kitchen", 0.586}, {"door", 0.504}, {"valve", 0.952}};
+  double sum[2] = {0, 0};
+  for (const auto& [world, least] : floor) {
+    SCOPED_TRACE(world);
+    double wov[2];
+    int under[2], segments[2];
+    for (int m = 0; m < 2; ++m) {
+      Simulated s = Perceive(world.c_str(), "", m ? perception::SegmentationMethod::kGraph
+                                          : perception::SegmentationMethod::kRegion);
+      std::vector<std::uint8_t> finite(s.cloud.size());
+      for (std::size_t i = 0; i < s.cloud.size(); ++i) finite[i] = s.cloud.points[i].allFinite();
+      auto sc = perception::ScoreSegmentation(s.cloud.labels, finite, s.per.segment_of_point,
+                                              s.per.primitive_of_point);
+      wov[m] = sc.wov, under[m] = sc.under_segmented, segments[m] = s.per.segments;
+    }
+    std::printf("%s: region WOv %.3f (%d segments, %d under), graph WOv %.3f (%d segments, %d under)\n",
+                world.c_str(), wov[0], segments[0], under[0], wov[1], segments[1], under[1]);
+    EXPECT_GE(wov[1], least);
+    EXPECT_LT(segments[1], segments[0]);
+    sum[0] += wov[0], sum[1] += wov[1];
+  }
+  EXPECT_GT(sum[1], sum[0]);
 }
 
 TEST(SimPerceptionTest, WalkmanPipeOneView) {

@@ -25,6 +25,11 @@ struct Frame {
   int grid_width = 0, grid_height = 0, grid_step = 0;
   std::vector<int> grid;                 // (grid_width·grid_height) processed index or −1
   Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();  // W
+  // k-NN graph (k-NN normals only; empty otherwise): the processed indices of
+  // each point's neighbor_k nearest other points, nearest first, −1 padded.
+  int neighbor_k = 0;
+  std::vector<int> neighbors;            // (M·neighbor_k)
+  std::vector<float> curvature;          // (M) k-NN normals: surface variation λ0/(λ0+λ1+λ2); else empty
   // Depth noise of this frame (m, standard deviation at 1 m range; grows with
   // range², the Kinect model): the median RMS of plane fits to 5×5-cell
   // windows, measured on grid frames (a noise-free simulated frame gives ~0,
@@ -48,6 +53,11 @@ struct PreprocessOptions {
   // Voxel grid leaf (m). 0 disables it. Default 2 cm as in thesis §7.4; the
   // organized preset sets 0 and uses `grid_step` instead.
   double voxel_leaf = 0.02;
+  // An unorganized cloud with voxel_leaf 0 (the organized default preset read
+  // a laser scan or a registered scene) gets a voxel grid of this leaf (m)
+  // instead: it merges the repeated points of laser scans, which would
+  // otherwise fill the k-NN neighbourhoods. 0: keep every point.
+  double unorganized_leaf = 0.005;
   // Organized clouds without a voxel grid: keep every grid_step-th row and
   // column (1 = full resolution). Each dropped pixel maps to the nearest kept one.
   int grid_step = 2;

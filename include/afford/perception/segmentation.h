@@ -5,6 +5,10 @@
 //                normal similarity on the image grid), patches merged into
 //                segments across convex boundaries (LCCP's criterion at patch
 //                level). Needs an organized cloud (Frame::on_grid()); the fast default.
+//   "graph"      the same on the k-NN graph, for clouds without an image grid
+//                (laser scans, registered scenes, unorganized frames): smooth
+//                patches, coplanar neighbours joined, convex merging. The
+//                default preset's choice when the cloud is not organized.
 //   "lccp"       PCL supervoxels + LCCP with the sanity criterion, the thesis's
 //                reference (Stein et al. 2014).
 //   "region"     PCL region growing on normals and curvature.
@@ -20,7 +24,7 @@
 
 namespace afford::perception {
 
-enum class SegmentationMethod { kOrganized, kLccp, kRegion, kEuclidean, kNone };
+enum class SegmentationMethod { kOrganized, kGraph, kLccp, kRegion, kEuclidean, kNone };
 std::string_view ToString(SegmentationMethod m);
 Result<SegmentationMethod> SegmentationMethodFromString(std::string_view s);
 
@@ -37,6 +41,23 @@ struct SegmentationOptions {
   // 1 m, · max(1, range²), at most Frame::max_tolerance) from the other's
   // tangent plane: a depth step between parallel surfaces (drawer fronts).
   double step_tolerance = 0.01;
+  // graph: k-NN neighbours join a patch when their normals differ by less
+  // than graph_angle (rad) and their chord lies within it of their mean
+  // tangent plane (a depth step fails, curvature does not). Adjacent flat
+  // patches (plane RMS ≤ ½ graph_plane_distance, or normals that agree)
+  // whose normals agree within graph_angle and whose centroids lie within
+  // max(graph_plane_distance, 2 · their RMS) (m) of each other's plane become
+  // one patch. Patches under min_patch_cells points
+  // dissolve and are refilled from their neighbours. Segments join patches
+  // whose boundary is convex or flat in most of its graph edges: points four
+  // steps inside either patch lie at most ½ step_tolerance (m) in front of
+  // the other side's tangent plane (a planar patch uses its plane normal).
+  double graph_angle = 0.26;          // ≈ 15°
+  // graph: points whose k-NN surface variation (Frame::curvature) exceeds
+  // this join no patch (edges and corners, where the normal blends two
+  // surfaces); they are refilled from their neighbours.
+  double graph_curvature = 0.05;
+  double graph_plane_distance = 0.02;
   // lccp (PCL): supervoxel voxel/seed resolution (m) and weights.
   double voxel_resolution = 0.02;     // ≥ the voxel-grid leaf (else points are lost)
   double seed_resolution = 0.05;
