@@ -24,6 +24,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "graph.h"
 #include "organized.h"
 
 namespace afford::perception {
@@ -465,18 +466,40 @@ bool RansacPlane(const Context& cx, const std::vector<int>& idx, std::mt19937* r
   return true;
 }
 
-std::vector<std::vector<int>> Clusters(const Context& cx, const std::vector<int>& idx);
+// Connected parts of `idx` (sorted) along the frame's k-NN graph, in order
+// of their first point, each sorted.
+std::vector<std::vector<int>> GraphComponents(const Frame& f, const std::vector<int>& idx) {
+  std::vector<int> local(f.size(), -1);
+  for (std::size_t q = 0; q < idx.size(); ++q) local[idx[q]] = static_cast<int>(q);
+  internal::UnionFind uf(static_cast<int>(idx.size()));
+  const int k = f.neighbor_k;
+  for (std::size_t q = 0; q < idx.size(); ++q)
+    for (int j = 0; j < k; ++j) {
+      const int b = f.neighbors[static_cast<std::size_t>(idx[q]) * k + j];
+      if (b < 0) break;
+      if (local[b] >= 0) uf.Join(static_cast<int>(q), local[b]);
+    }
+  std::vector<int> part(idx.size(), -1);
+  std::vector<std::vector<int>> out;
+  for (std::size_t q = 0; q < idx.size(); ++q) {
+    int& p = part[uf.Find(static_cast<int>(q))];
+    if (p < 0) p = static_cast<int>(out.size()), out.emplace_back();
+    out[p].push_back(idx[q]);
+  }
+  return out;
+}
 
 // Splits `idx` into 4-connected components on the image grid (continuity
-// `max_gap` m per m of range per cell); without a grid, into the connected
-// parts of a cluster_tolerance voxel grid (Clusters) when the groups are
-// patches (the graph segmentation), else returns {idx}.
+// `max_gap` m per m of range per cell); without a grid, into its connected
+// parts on the k-NN graph when the groups are patches (the graph
+// segmentation), else returns {idx}.
 std::vector<std::vector<int>> Components(const Context& cx, const std::vector<int>& idx,
                                          const std::vector<int>& cell_of) {
   std::vector<std::vector<int>> out;
   const Frame& f = cx.f;
   if (!f.on_grid() || cell_of.empty()) {
-    if (cx.patches) return Clusters(cx, idx);
+    if (cx.patches && f.neighbor_k > 0 && f.neighbors.size() == f.size() * f.neighbor_k)
+      return GraphComponents(f, idx);
     out.push_back(idx);
     return out;
   }

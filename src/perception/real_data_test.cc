@@ -293,8 +293,10 @@ TEST(RealDataTest, UnorganizedScanFindsZUp) {
   // growing, which it replaces here, made 2,622 segments of this scan).
   EXPECT_NE(note.find("graph"), std::string::npos) << note;
   EXPECT_LT(p->segments, 100);
-  // The floor is one plane: no other upward-facing plane of a quarter of its
-  // inliers or more lies within 10 cm of its height.
+  // The floor is one surface: every upward-facing plane of a quarter of the
+  // largest one's inliers or more that lies within 10 cm of its height is in
+  // its segment and has its plane (RANSAC pieces of the one noisy floor:
+  // 5.9 cm RMS, pieces split where the k-NN graph parts them).
   auto upward = [&](const geometry::Primitive& q) {
     return q.plane() && q.plane()->normal.dot(p->up) > std::cos(10.0 * M_PI / 180);
   };
@@ -305,12 +307,18 @@ TEST(RealDataTest, UnorganizedScanFindsZUp) {
       floor = static_cast<int>(k);
   ASSERT_GE(floor, 0);
   const auto& F = p->primitives[floor];
-  EXPECT_GT(F.fit.inlier_count, 3000u);
+  std::size_t floor_inliers = 0;
   for (std::size_t k = 0; k < p->primitives.size(); ++k) {
     const auto& q = p->primitives[k];
-    if (int(k) == floor || !upward(q) || 4 * q.fit.inlier_count < F.fit.inlier_count) continue;
-    EXPECT_GT(std::abs(q.plane()->offset - F.plane()->offset), 0.1) << "plane " << q.id << " is floor too";
+    if (!upward(q) || 4 * q.fit.inlier_count < F.fit.inlier_count ||
+        std::abs(q.plane()->offset - F.plane()->offset) > 0.1)
+      continue;
+    EXPECT_EQ(q.fit.segment_id, F.fit.segment_id) << "plane " << q.id << " is floor in another segment";
+    EXPECT_LT(std::abs(q.plane()->offset - F.plane()->offset), 1e-6) << "plane " << q.id;
+    EXPECT_GT(q.plane()->normal.dot(F.plane()->normal), 1 - 1e-9) << "plane " << q.id;
+    floor_inliers += q.fit.inlier_count;
   }
+  EXPECT_GT(floor_inliers, 5000u);
 }
 
 // The same Kinect frame in its camera frame and turned into a z-up world

@@ -52,7 +52,7 @@ struct SegmentationOptions {
   // whose boundary is convex or flat in most of its graph edges: points four
   // steps inside either patch lie at most ½ step_tolerance (m) in front of
   // the other side's tangent plane (a planar patch uses its plane normal).
-  double graph_angle = 0.26;          // ≈ 15°
+  double graph_angle = 0.15;          // ≈ 8.6° (chosen on the mOSD learn frames stored unorganized, RESULTS §10)
   // graph: points whose k-NN surface variation (Frame::curvature) exceeds
   // this join no patch (edges and corners, where the normal blends two
   // surfaces); they are refilled from their neighbours.
