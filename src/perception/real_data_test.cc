@@ -19,6 +19,7 @@
 #include "afford/perception/cloud.h"
 #include "afford/perception/metrics.h"
 #include "afford/perception/pipeline.h"
+#include "afford/perception/preset.h"
 #include "afford/perception/registration.h"
 
 namespace afford::perception {
@@ -275,6 +276,54 @@ TEST(RealDataTest, NoiseFreeSimulatedFrameGivesTrueSizes) {
   EXPECT_EQ(spheres, 1);
   EXPECT_EQ(pipes, 1);
   EXPECT_TRUE(side_face);
+}
+
+// mosd-val (41 frames never tuned on): WOv over objects per category and in
+// all, with the default preset and with the graph preset (docs/RESULTS.md
+// §10, 2026-12-18). Floors: the measured figures less 0.03.
+TEST(RealDataTest, MosdValObjectQualityFloorsPerCategory) {
+  AFFORD_REQUIRE_DATASET("mosd-val");
+  struct Floors {
+    const char* preset;
+    double all, match;
+    std::map<std::string, double> category;
+  };
+  const Floors presets[] = {
+      {"default", 0.823, 0.82,
+       {{"boxes", 0.903}, {"complex", 0.798}, {"cylindric", 0.687}, {"mixed", 0.754}, {"occluded", 0.899},
+        {"stacked_boxes", 0.926}}},
+      {"graph", 0.914, 0.849,
+       {{"boxes", 0.957}, {"complex", 0.853}, {"cylindric", 0.917}, {"mixed", 0.865}, {"occluded", 0.947},
+        {"stacked_boxes", 0.938}}},
+  };
+  for (const Floors& want : presets) {
+    SCOPED_TRACE(want.preset);
+    auto opts = LoadPresetByName(want.preset);
+    ASSERT_TRUE(opts.ok()) << opts.message();
+    std::map<std::string, std::pair<double, int>> by;  // category -> (sum, files)
+    double sum = 0;
+    int matched = 0, objects = 0, files = 0;
+    for (const auto& file : Files("mosd-val")) {
+      auto cloud = LoadCloud(file);
+      ASSERT_TRUE(cloud.ok()) << cloud.message();
+      auto p = Perceive(*cloud, *opts);
+      ASSERT_TRUE(p.ok()) << file << ": " << p.message();
+      std::vector<std::uint8_t> finite(cloud->size());
+      for (std::size_t i = 0; i < cloud->size(); ++i) finite[i] = cloud->valid(i);
+      const auto s = ScoreSegmentation(cloud->labels, finite, p->segment_of_point, p->primitive_of_point);
+      auto& c = by[MosdCategory(fs::path(file).stem().string())];
+      c.first += s.wov_objects, c.second += 1;
+      sum += s.wov_objects, ++files;
+      matched += s.objects_matched, objects += s.gt_objects;
+    }
+    ASSERT_EQ(files, 41);
+    EXPECT_GE(sum / files, want.all);
+    EXPECT_GE(double(matched) / objects, want.match);
+    for (const auto& [category, least] : want.category) {
+      ASSERT_GT(by[category].second, 0) << category;
+      EXPECT_GE(by[category].first / by[category].second, least) << category;
+    }
+  }
 }
 
 // A laser scan stored in a z-up frame without a camera convention (room_scan2,

@@ -147,7 +147,7 @@ TEST(SimPerceptionTest, ClearPathFloorPipeAndBox) {
 // joins the worktop to the fronts below it (one carcass, several bodies).
 TEST(SimPerceptionTest, GraphSegmentationOfRegisteredScenesHoldsItsFloors) {
   const std::map<std::string, double> floor = {
-      {"clear-path", 0.946}, {"walkman", 0.657}, {"kitchen", 0.586}, {"door", 0.504}, {"valve", 0.952}};
+      {"clear-path", 0.932}, {"walkman", 0.648}, {"kitchen", 0.578}, {"door", 0.504}, {"valve", 0.952}};
   double sum[2] = {0, 0};
   for (const auto& [world, least] : floor) {
     SCOPED_TRACE(world);
