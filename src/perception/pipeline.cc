@@ -51,6 +51,20 @@ double OneSided(const Frame& f, const std::vector<int>& label, int group, const 
   return all ? double(above) / double(all) : 0;
 }
 
+// Whether (nearly) every finite point lies in front of the sensor, along its
+// +z: an unorganized cloud still in a camera's frame (a Kinect frame stored
+// as one row), not a scan around its scanner or a scene in a world frame.
+bool InFrontOfSensor(const Cloud& c) {
+  std::size_t front = 0, all = 0;
+  const Eigen::Vector3f eye = c.sensor_origin();
+  for (std::size_t i = 0; i < c.size(); i += 7) {
+    if (!c.valid(i)) continue;
+    ++all;
+    front += c.points[i].z() - eye.z() > 0;
+  }
+  return all > 0 && front >= 0.99 * double(all);
+}
+
 // World up from the largest planar group near each prior (PipelineOptions::up).
 Eigen::Vector3d EstimateUp(const Frame& f, const std::vector<int>& label, int groups,
                            const std::vector<Eigen::Vector3d>& priors) {
@@ -119,10 +133,14 @@ Result<Perception> Perceive(const Cloud& cloud, const PipelineOptions& in, std::
     // Priors: an organized cloud is a camera frame (image up, X_WS·(0,−1,0));
     // an unorganized one (laser scan, registered scene) is in SPEC's z-up
     // world. An organized cloud without a sensor pose may be either (points
-    // already turned into a z-up world frame), so it gets both priors.
+    // already turned into a z-up world frame), so it gets both priors, and so
+    // does an unorganized one without a sensor pose whose points all lie in
+    // front of the sensor (a camera frame stored as one row).
+    const bool unposed = cloud.X_WS.R.isIdentity(0);
     std::vector<Eigen::Vector3d> priors;
-    if (cloud.organized()) priors.push_back(cloud.X_WS.R * Eigen::Vector3d(0, -1, 0));
-    if (!cloud.organized() || cloud.X_WS.R.isIdentity(0)) priors.push_back(Eigen::Vector3d::UnitZ());
+    if (cloud.organized() || (unposed && InFrontOfSensor(cloud)))
+      priors.push_back(cloud.X_WS.R * Eigen::Vector3d(0, -1, 0));
+    if (!cloud.organized() || unposed) priors.push_back(Eigen::Vector3d::UnitZ());
     up = EstimateUp(*frame, seg->patch.empty() ? seg->segment : seg->patch,
                     seg->patch.empty() ? seg->segments : seg->patches, priors);
   }

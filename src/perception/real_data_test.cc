@@ -370,6 +370,28 @@ TEST(RealDataTest, UnorganizedScanFindsZUp) {
   EXPECT_GT(floor_inliers, 5000u);
 }
 
+// The same Kinect frame stored as one row (as mosd-val test43 and test58
+// are): still a camera frame, so --up auto finds the table as it does on the
+// organized frame (it took the optical axis +z before).
+TEST(RealDataTest, UnorganizedCameraFrameFindsTheTableUp) {
+  const std::string file = kShared + "/mosd/learn0.pcd";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " missing";
+  auto cloud = LoadCloud(file);
+  ASSERT_TRUE(cloud.ok()) << cloud.message();
+  auto organized = Perceive(*cloud, DefaultOptions());
+  ASSERT_TRUE(organized.ok()) << organized.message();
+  Cloud flat;
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    if (cloud->valid(i)) flat.points.push_back(cloud->points[i]);
+  flat.width = static_cast<int>(flat.points.size());
+  flat.height = 1;
+  auto p = Perceive(flat, DefaultOptions());
+  ASSERT_TRUE(p.ok()) << p.message();
+  // 5.6° apart on 2026-12-18: the mean of k-NN normals on the 5 mm grid
+  // against that of integral-image normals; +z, taken before, was 127° off.
+  EXPECT_GT(p->up.dot(organized->up), std::cos(10.0 * M_PI / 180)) << p->up.transpose();
+}
+
 // The same Kinect frame in its camera frame and turned into a z-up world
 // frame (points rotated, no sensor pose: x forward, z up): --up auto follows
 // the rotation, so the table is up in both.
