@@ -108,12 +108,10 @@ int EvalSegmentation(int argc, char** argv) {
     auto per = perception::Perceive(*cloud, *opts);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!per) return cli::Fail(files[k] + ": " + per.message());
-    std::vector<std::uint8_t> finite(cloud->size());
-    for (std::size_t i = 0; i < cloud->size(); ++i) finite[i] = cloud->valid(i);
     Row r;
     r.stem = fs::path(files[k]).stem().string();
     r.category = perception::MosdCategory(r.stem);
-    r.s = perception::ScoreSegmentation(cloud->labels, finite, per->segment_of_point, per->primitive_of_point);
+    r.s = perception::ScoreSegmentation(*cloud, per->segment_of_point, per->primitive_of_point);
     r.ms = ms;
     rows.push_back(r);
     std::fprintf(stderr, "[%zu/%zu] %s: WOv %.3f, objects %.3f, matched %d/%d, %.1f ms\n", k + 1, files.size(),

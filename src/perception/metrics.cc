@@ -110,6 +110,13 @@ SegmentationScores ScoreSegmentation(std::span<const std::int32_t> gt,
   return sc;
 }
 
+SegmentationScores ScoreSegmentation(const Cloud& cloud, std::span<const int> segment,
+                                     std::span<const int> primitive) {
+  std::vector<std::uint8_t> finite(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) finite[i] = cloud.valid(i);
+  return ScoreSegmentation(cloud.labels, finite, segment, primitive);
+}
+
 const char* MosdCategory(const std::string& stem) {
   auto num = [&](const char* prefix, int* out) {
     const std::size_t n = std::char_traits<char>::length(prefix);

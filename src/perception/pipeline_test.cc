@@ -84,11 +84,6 @@ Cloud RenderScene(bool cylinder, unsigned seed) {
   return c;
 }
 
-std::vector<std::uint8_t> Finite(const Cloud& c) {
-  std::vector<std::uint8_t> f(c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) f[i] = c.valid(i);
-  return f;
-}
 
 TEST(PipelineTest, DefaultFindsTableAndBoxFaces) {
   const Cloud c = RenderScene(false, 1);
@@ -107,7 +102,7 @@ TEST(PipelineTest, DefaultFindsTableAndBoxFaces) {
   }
   EXPECT_EQ(horizontal_big, 1);  // the table
   EXPECT_GE(vertical, 1);        // the box front
-  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_GT(s.wov, 0.95);
   EXPECT_GT(s.wov_objects, 0.85);
   EXPECT_EQ(s.under_segmented, 0);
@@ -219,7 +214,7 @@ TEST(PipelineTest, FitsTheCylinder) {
     }
   }
   EXPECT_LE(cylinders, 1);  // at 1 m a 4 cm cylinder is often within the plane tolerance
-  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_EQ(s.objects_matched, 2);
 }
 
@@ -251,7 +246,7 @@ TEST(PipelineTest, EverySegmentationMethodRuns) {
       auto p = Perceive(c, o);
       ASSERT_TRUE(p.ok()) << m << ": " << p.message();
       EXPECT_GE(p->primitives.size(), 2u) << m << " " << ToString(pm);
-      auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+      auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
       EXPECT_GT(s.primitive_coverage, 0.3) << m << " " << ToString(pm);
     }
   }
@@ -268,7 +263,7 @@ TEST(PipelineTest, LccpRunsOnACloudInWorldCoordinates) {
   o.segmentation.method = SegmentationMethod::kLccp;
   auto p = Perceive(c, o);
   ASSERT_TRUE(p.ok()) << p.message();
-  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_GT(s.wov, 0.8);
 }
 
@@ -276,7 +271,7 @@ TEST(PipelineTest, ThesisReferenceFindsTableAndBox) {
   const Cloud c = RenderScene(false, 5);
   auto p = Perceive(c, ThesisOptions());
   ASSERT_TRUE(p.ok()) << p.message();
-  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_GT(s.wov, 0.85);
 }
 
@@ -292,7 +287,7 @@ TEST(PipelineTest, UnorganizedInputFallsBackToTheGraphSegmentation) {
   ASSERT_TRUE(p.ok()) << p.message();
   EXPECT_NE(note.find("graph"), std::string::npos) << note;
   EXPECT_GE(p->primitives.size(), 2u);
-  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_GT(s.wov, 0.9);
   EXPECT_GT(s.wov_objects, 0.8);
   EXPECT_EQ(s.under_segmented, 0);
@@ -324,7 +319,7 @@ TEST(PipelineTest, GraphSegmentationPartsAStepBetweenParallelPlanes) {
   c.X_WS.t = Eigen::Vector3d(0, 0, 1.5);  // the sensor above
   auto p = Perceive(c, DefaultOptions());
   ASSERT_TRUE(p.ok()) << p.message();
-  auto s = ScoreSegmentation(c.labels, Finite(c), p->segment_of_point, p->primitive_of_point);
+  auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_EQ(s.under_segmented, 0);
   EXPECT_EQ(s.over_segmented, 0);
   EXPECT_GT(s.wov, 0.9);

@@ -469,15 +469,14 @@ bool RansacPlane(const Context& cx, const std::vector<int>& idx, std::mt19937* r
 // Connected parts of `idx` (sorted) along the frame's k-NN graph, in order
 // of their first point, each sorted.
 std::vector<std::vector<int>> GraphComponents(const Frame& f, const std::vector<int>& idx) {
-  std::vector<int> local(f.size(), -1);
-  for (std::size_t q = 0; q < idx.size(); ++q) local[idx[q]] = static_cast<int>(q);
   internal::UnionFind uf(static_cast<int>(idx.size()));
   const int k = f.neighbor_k;
   for (std::size_t q = 0; q < idx.size(); ++q)
     for (int j = 0; j < k; ++j) {
       const int b = f.neighbors[static_cast<std::size_t>(idx[q]) * k + j];
       if (b < 0) break;
-      if (local[b] >= 0) uf.Join(static_cast<int>(q), local[b]);
+      const auto it = std::lower_bound(idx.begin(), idx.end(), b);  // idx is sorted
+      if (it != idx.end() && *it == b) uf.Join(static_cast<int>(q), static_cast<int>(it - idx.begin()));
     }
   std::vector<int> part(idx.size(), -1);
   std::vector<std::vector<int>> out;

@@ -132,9 +132,7 @@ TEST(RealDataTest, MosdTablesSupportObjectsArePushableAndQualityFloorsHold) {
       ++objects_checked;
       if (ok) ++objects_pushable;
     }
-    std::vector<std::uint8_t> finite(cloud->size());
-    for (std::size_t i = 0; i < cloud->size(); ++i) finite[i] = cloud->valid(i);
-    auto s = ScoreSegmentation(cloud->labels, finite, p->segment_of_point, p->primitive_of_point);
+    auto s = ScoreSegmentation(*cloud, p->segment_of_point, p->primitive_of_point);
     wov += s.wov;
     wov_objects += s.wov_objects;
     matched += s.objects_matched;
@@ -308,9 +306,7 @@ TEST(RealDataTest, MosdValObjectQualityFloorsPerCategory) {
       ASSERT_TRUE(cloud.ok()) << cloud.message();
       auto p = Perceive(*cloud, *opts);
       ASSERT_TRUE(p.ok()) << file << ": " << p.message();
-      std::vector<std::uint8_t> finite(cloud->size());
-      for (std::size_t i = 0; i < cloud->size(); ++i) finite[i] = cloud->valid(i);
-      const auto s = ScoreSegmentation(cloud->labels, finite, p->segment_of_point, p->primitive_of_point);
+      const auto s = ScoreSegmentation(*cloud, p->segment_of_point, p->primitive_of_point);
       auto& c = by[MosdCategory(fs::path(file).stem().string())];
       c.first += s.wov_objects, c.second += 1;
       sum += s.wov_objects, ++files;

@@ -156,10 +156,7 @@ TEST(SimPerceptionTest, GraphSegmentationOfRegisteredScenesHoldsItsFloors) {
     for (int m = 0; m < 2; ++m) {
       Simulated s = Perceive(world.c_str(), "", m ? perception::SegmentationMethod::kGraph
                                           : perception::SegmentationMethod::kRegion);
-      std::vector<std::uint8_t> finite(s.cloud.size());
-      for (std::size_t i = 0; i < s.cloud.size(); ++i) finite[i] = s.cloud.points[i].allFinite();
-      auto sc = perception::ScoreSegmentation(s.cloud.labels, finite, s.per.segment_of_point,
-                                              s.per.primitive_of_point);
+      auto sc = perception::ScoreSegmentation(s.cloud, s.per.segment_of_point, s.per.primitive_of_point);
       wov[m] = sc.wov, under[m] = sc.under_segmented, segments[m] = s.per.segments;
     }
     std::printf("%s: region WOv %.3f (%d segments, %d under), graph WOv %.3f (%d segments, %d under)\n",

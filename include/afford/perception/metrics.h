@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "afford/perception/cloud.h"
+
 namespace afford::perception {
 
 struct SegmentationScores {
@@ -29,6 +31,9 @@ struct SegmentationScores {
 SegmentationScores ScoreSegmentation(std::span<const std::int32_t> gt,
                                      std::span<const std::uint8_t> finite,
                                      std::span<const int> segment, std::span<const int> primitive);
+// The same on a labelled cloud: its labels, its valid points as `finite`.
+SegmentationScores ScoreSegmentation(const Cloud& cloud, std::span<const int> segment,
+                                     std::span<const int> primitive);
 
 // mOSD category of a file stem such as "learn12" or "test33" (README table),
 // or "" when the name does not tell.
