@@ -82,10 +82,15 @@ class Perception(unittest.TestCase):
         per = afford.perceive(pts)
         self.assertEqual(per.primitives.to_json(), self.from_file.primitives.to_json())
         np.testing.assert_array_equal(per.segment_of_point, self.from_file.segment_of_point)
-        # Unorganized (N, 3): the graph segmentation is taken instead, with a note.
+        # Unorganized (N, 3): the default's graph segmentation runs as it is;
+        # the organized preset falls back to it, with a note (same segments;
+        # its plane boundaries are alpha shapes).
         flat = afford.perceive(pts.reshape(-1, 3)[::4], up=self.from_file.up)
-        self.assertIn("graph", flat.note)
+        self.assertEqual(flat.note, "")
         self.assertGreater(len(flat.primitives), 0)
+        organized = afford.perceive(pts.reshape(-1, 3)[::4], preset="organized", up=self.from_file.up)
+        self.assertIn("graph", organized.note)
+        np.testing.assert_array_equal(organized.segment_of_point, flat.segment_of_point)
 
     def test_bad_arrays(self):
         with self.assertRaisesRegex(afford.Error, r"^points: expected an \(N, 3\)"):

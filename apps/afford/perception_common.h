@@ -33,8 +33,8 @@ struct PerceptionArgs {
 
   void Register(cli::Parser& p, bool inputs) {
     p.Option("--preset", "NAME|FILE",
-             "parameter preset: default, thesis, region, euclidean, none, or a preset file", &preset);
-    p.Option("--segmentation", "M", "override the preset: organized, lccp, region, euclidean, none", &segmentation);
+             "parameter preset: default, organized, graph, thesis, lccp, region, euclidean, none, or a preset file", &preset);
+    p.Option("--segmentation", "M", "override the preset: graph, organized, lccp, region, euclidean, none", &segmentation);
     p.Option("--primitives-method", "M", "override the preset: fit (fast) or ransac (thesis Algorithm 1)", &primitives);
     p.Option("--up", "auto|X,Y,Z", "world up vector (default auto: from the largest near-horizontal plane)", &up);
     p.Flag("--verbose", "show PCL's (and qhull's) diagnostics on stderr", &verbose);

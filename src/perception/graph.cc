@@ -41,6 +41,56 @@ std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int
   return nb;
 }
 
+std::vector<int> GridKnnGraph(const Frame& f, int k, int threads) {
+  const int M = static_cast<int>(f.size());
+  std::vector<int> nb(static_cast<std::size_t>(M) * k, -1);
+  int R = 1;
+  while ((2 * R + 1) * (2 * R + 1) - 1 < 3 * k) ++R;
+  // Window offsets nearest first, so that after the first k candidates most
+  // of the others are turned away by one comparison with the k-th best.
+  std::vector<std::pair<int, int>> offsets;
+  for (int dy = -R; dy <= R; ++dy)
+    for (int dx = -R; dx <= R; ++dx)
+      if (dy != 0 || dx != 0) offsets.push_back({dy, dx});
+  std::stable_sort(offsets.begin(), offsets.end(), [](const auto& p, const auto& q) {
+    return p.first * p.first + p.second * p.second < q.first * q.first + q.second * q.second;
+  });
+  const int W = f.grid_width, H = f.grid_height;
+  std::vector<std::ptrdiff_t> step(offsets.size());  // the offsets as cell index differences
+  for (std::size_t i = 0; i < offsets.size(); ++i) step[i] = static_cast<std::ptrdiff_t>(offsets[i].first) * W + offsets[i].second;
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<float> best_d(k);
+    std::vector<int> best(k);
+#pragma omp for schedule(static)
+    for (int r = 0; r < H; ++r)
+      for (int c = 0; c < W; ++c) {
+        const std::ptrdiff_t cell = static_cast<std::ptrdiff_t>(r) * W + c;
+        const int a = f.grid[cell];
+        if (a < 0) continue;
+        const bool inside = r >= R && r < H - R && c >= R && c < W - R;
+        const Eigen::Vector3f p = f.points[a];
+        int m = 0;  // best[0, m) sorted by distance
+        for (std::size_t i = 0; i < step.size(); ++i) {
+          if (!inside) {
+            const int y = r + offsets[i].first, x = c + offsets[i].second;
+            if (y < 0 || y >= H || x < 0 || x >= W) continue;
+          }
+          const int b = f.grid[cell + step[i]];
+          if (b < 0) continue;
+          const float d = (f.points[b] - p).squaredNorm();
+          if (m == k && d >= best_d[k - 1]) continue;
+          int j = m < k ? m++ : k - 1;
+          for (; j > 0 && best_d[j - 1] > d; --j) best_d[j] = best_d[j - 1], best[j] = best[j - 1];
+          best_d[j] = d;
+          best[j] = b;
+        }
+        std::copy(best.begin(), best.begin() + m, nb.begin() + static_cast<std::ptrdiff_t>(a) * k);
+      }
+  }
+  return nb;
+}
+
 namespace {
 
 struct Graph {
@@ -165,25 +215,36 @@ std::vector<int> SmoothPatches(const Graph& g, const SegmentationOptions& o, int
   const Frame& f = g.f;
   const float cos_a = static_cast<float>(std::cos(o.graph_angle));
   const float sin_a = static_cast<float>(std::sin(o.graph_angle));
+  // A point takes part when its normal is known and it lies on no crease.
+  std::vector<char> usable(g.M());
+  for (int a = 0; a < g.M(); ++a)
+    usable[a] = f.normals[a].allFinite() && (f.curvature.empty() || f.curvature[a] <= o.graph_curvature);
+  const float sin2 = sin_a * sin_a;
   auto smooth = [&](int a, int b) {
     const Eigen::Vector3f& na = f.normals[a];
     const Eigen::Vector3f& nb = f.normals[b];
-    if (!na.allFinite() || !nb.allFinite()) return false;
-    if (!f.curvature.empty() && (f.curvature[a] > o.graph_curvature || f.curvature[b] > o.graph_curvature))
-      return false;
     const float c = na.dot(nb);
     if (std::abs(c) < cos_a) return false;
     const Eigen::Vector3f m = c >= 0 ? Eigen::Vector3f(na + nb) : Eigen::Vector3f(na - nb);
     const Eigen::Vector3f d = f.points[b] - f.points[a];
-    return std::abs(m.dot(d)) <= sin_a * m.norm() * d.norm();
+    const float md = m.dot(d);
+    return md * md <= sin2 * m.squaredNorm() * d.squaredNorm();
   };
-  UnionFind uf(g.M());
-  for (int a = 0; a < g.M(); ++a)
+  // Edges judged in parallel, joined in order (the same sets for any thread count).
+  std::vector<char> edge(static_cast<std::size_t>(g.M()) * g.k, 0);
+#pragma omp parallel for schedule(static) num_threads(Threads(o.threads))
+  for (int a = 0; a < g.M(); ++a) {
+    if (!usable[a]) continue;
     for (int j = 0; j < g.k; ++j) {
       const int b = g.At(a, j);
       if (b < 0) break;
-      if (smooth(a, b)) uf.Join(a, b);
+      edge[static_cast<std::size_t>(a) * g.k + j] = usable[b] && smooth(a, b);
     }
+  }
+  UnionFind uf(g.M());
+  for (int a = 0; a < g.M(); ++a)
+    for (int j = 0; j < g.k; ++j)
+      if (edge[static_cast<std::size_t>(a) * g.k + j]) uf.Join(a, g.At(a, j));
   std::vector<int> size(g.M(), 0), id(g.M(), -1), label(g.M(), -1);
   for (int a = 0; a < g.M(); ++a) size[uf.Find(a)] += 1;
   *patches = 0;

@@ -31,6 +31,13 @@ struct UnionFind {
 // first: (M·k) processed indices, −1 where fewer than k exist.
 std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int threads);
 
+// The same on a grid frame, searched in the image instead of a k-d tree: the
+// k nearest (3-D) of the points in a square window of grid cells around each
+// point, the smallest window holding at least 3k others. On a depth image a
+// point's nearest surface neighbours are its image neighbours; across a depth
+// step the window still holds more than k points of the near surface.
+std::vector<int> GridKnnGraph(const Frame& frame, int k, int threads);
+
 // The "graph" segmentation (see segmentation.h). Uses Frame::neighbors when
 // present, else builds a 16-NN graph.
 Segmentation GraphSegment(const Frame& frame, const SegmentationOptions& o);

@@ -91,6 +91,14 @@ Result<PrimitiveMethod> PrimitiveMethodFromString(std::string_view s) {
   return Fail("primitives '", s, "': expected fit or ransac");
 }
 
+std::string_view ToString(Boundary b) { return b == Boundary::kRaster ? "raster" : "alpha_shape"; }
+
+Result<Boundary> BoundaryFromString(std::string_view s) {
+  if (s == "raster") return Boundary::kRaster;
+  if (s == "alpha_shape") return Boundary::kAlphaShape;
+  return Fail("boundary '", s, "': expected raster or alpha_shape");
+}
+
 Status PrimitiveOptions::Validate() const {
   auto pos = [](double v) { return std::isfinite(v) && v > 0; };
   if (!pos(distance_threshold)) return Fail("primitives.distance_threshold: expected > 0");
@@ -136,10 +144,20 @@ PipelineOptions DefaultOptions() {
   PipelineOptions o;
   o.name = "default";
   o.preprocess.voxel_leaf = 0;
+  o.preprocess.grid_step = 3;
+  o.preprocess.normals = NormalMethod::kKnn;
+  o.segmentation.method = SegmentationMethod::kGraph;
+  o.primitives.method = PrimitiveMethod::kFit;
+  return o;
+}
+
+PipelineOptions OrganizedOptions() {
+  PipelineOptions o = DefaultOptions();
+  o.name = "organized";
   o.preprocess.grid_step = 2;
   o.preprocess.normals = NormalMethod::kAuto;
   o.segmentation.method = SegmentationMethod::kOrganized;
-  o.primitives.method = PrimitiveMethod::kFit;
+  o.primitives.boundary = Boundary::kAlphaShape;
   return o;
 }
 
@@ -154,6 +172,7 @@ PipelineOptions ThesisOptions() {
   o.primitives.distance_threshold = 0.01;
   o.primitives.min_inliers = 10;
   o.primitives.tau_min = 10;
+  o.primitives.boundary = Boundary::kAlphaShape;  // PCL's ConcaveHull: the PCL reference
   o.open_extents = false;  // the thesis decides Movable/Fixed from the visible box
   o.threads = 1;
   return o;
@@ -163,6 +182,7 @@ PipelineOptions RegisteredSceneOptions(int threads) {
   PipelineOptions o = DefaultOptions();
   o.preprocess.voxel_leaf = 0.02;  // a registered cloud is unorganized: PCL's 2 cm grid
   o.segmentation.method = SegmentationMethod::kRegion;
+  o.primitives.boundary = Boundary::kAlphaShape;  // the scenarios were tuned on its polygons (DECISIONS 38)
   o.up = Eigen::Vector3d::UnitZ();
   o.threads = threads;
   return o;

@@ -180,7 +180,9 @@ double PolygonArea(const std::vector<Eigen::Vector2d>& p) {
 
 // Plane boundaries: an L-shaped patch (1 m square less a 0.5 m quadrant,
 // 0.75 m²) gets a concave polygon close to its area, not the 0.875 m² convex
-// hull; a square patch keeps its convex hull. Both counter-clockwise.
+// hull; a square patch keeps its convex hull. Both counter-clockwise, by
+// either method. The raster trace keeps the L's outer corners where its
+// points are (within 2 mm), and so its extent.
 TEST(PipelineTest, ConcaveHullFollowsAnLShapedPatch) {
   std::vector<Eigen::Vector2d> l, sq;
   for (int i = 0; i <= 100; ++i)
@@ -189,10 +191,18 @@ TEST(PipelineTest, ConcaveHullFollowsAnLShapedPatch) {
       sq.push_back(p);
       if (p.x() <= 0.5 || p.y() <= 0.5) l.push_back(p);
     }
-  const auto hull = ConcaveHull2D(l, 0.05);
-  ASSERT_GE(hull.size(), 5u);
-  EXPECT_GT(PolygonArea(hull), 0);
-  EXPECT_NEAR(PolygonArea(hull), 0.75, 0.03);
+  for (Boundary method : {Boundary::kRaster, Boundary::kAlphaShape}) {
+    SCOPED_TRACE(std::string(ToString(method)));
+    const auto hull = ConcaveHull2D(l, 0.05, method);
+    ASSERT_GE(hull.size(), 5u);
+    EXPECT_GT(PolygonArea(hull), 0);
+    EXPECT_NEAR(PolygonArea(hull), 0.75, 0.03);
+    if (method != Boundary::kRaster) continue;
+    Eigen::AlignedBox2d box;
+    for (const auto& v : hull) box.extend(v);
+    EXPECT_LT((box.min() - Eigen::Vector2d(0, 0)).norm(), 0.002);
+    EXPECT_LT((box.max() - Eigen::Vector2d(1, 1)).norm(), 0.002);
+  }
   EXPECT_NEAR(PolygonArea(ConvexHull2D(l)), 0.875, 1e-9);
   const auto square = ConcaveHull2D(sq, 0.05);
   EXPECT_EQ(square.size(), 4u);
@@ -283,10 +293,16 @@ TEST(PipelineTest, UnorganizedInputFallsBackToTheGraphSegmentation) {
   c.width = static_cast<int>(c.size());
   c.height = 1;
   std::string note;
-  auto p = Perceive(c, DefaultOptions(), &note);
+  auto p = Perceive(c, OrganizedOptions(), &note);
   ASSERT_TRUE(p.ok()) << p.message();
   EXPECT_NE(note.find("graph"), std::string::npos) << note;
   EXPECT_GE(p->primitives.size(), 2u);
+  // The default takes the graph segmentation anyway: the same primitives.
+  std::string none;
+  auto d = Perceive(c, DefaultOptions(), &none);
+  ASSERT_TRUE(d.ok()) << d.message();
+  EXPECT_TRUE(none.empty()) << none;
+  EXPECT_EQ(d->segment_of_point, p->segment_of_point);
   auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_GT(s.wov, 0.9);
   EXPECT_GT(s.wov_objects, 0.8);

@@ -19,11 +19,13 @@ namespace {
 
 // k-NN normals: PCL's plane fit (computePointNormal) to each point and its k
 // nearest neighbours (PCL's NormalEstimation with k = knn − 1 others), kept
-// as the frame's k-NN graph for the "graph" segmentation.
+// as the frame's k-NN graph for the "graph" segmentation. Grid frames find
+// their neighbours in the image, other frames in a k-d tree.
 void KnnNormals(const PreprocessOptions& o, Frame* f) {
   const int k = o.knn - 1;
+  const int threads = internal::Threads(o.threads);
   f->neighbor_k = k;
-  f->neighbors = internal::KnnGraph(f->points, k, internal::Threads(o.threads));
+  f->neighbors = f->on_grid() ? internal::GridKnnGraph(*f, k, threads) : internal::KnnGraph(f->points, k, threads);
   pcl::PointCloud<pcl::PointXYZ> pc;
   pc.resize(f->points.size());
   for (std::size_t i = 0; i < f->points.size(); ++i) pc[i].getVector3fMap() = f->points[i];

@@ -176,6 +176,7 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Num("thin_plane_rim", &p.thin_plane_rim);
         r.Bool("concave_boundary", &p.concave_boundary);
         r.Num("hull_alpha", &p.hull_alpha);
+        r.Enum("boundary", &p.boundary, BoundaryFromString);
         r.Uns("seed", &p.seed);
       }
       r.Done();
@@ -202,6 +203,7 @@ Result<PipelineOptions> LoadPresetByName(const std::string& name) {
     if (fs::exists(path)) return LoadPreset(path);
     if (name == "default") return DefaultOptions();
     if (name == "thesis") return ThesisOptions();
+    if (name == "organized") return OrganizedOptions();
     return Fail("unknown preset '", name, "' (expected a file in ", dir, "/presets/ or a path)");
   }
   return LoadPreset(name);
@@ -254,7 +256,8 @@ std::string PresetToJson(const PipelineOptions& o) {
                      {"thin_plane_ratio", q.thin_plane_ratio}, {"thin_wrap", q.thin_wrap},
                      {"thin_planes", q.thin_planes}, {"thin_plane_parts", q.thin_plane_parts},
                      {"thin_plane_rim", q.thin_plane_rim}, {"concave_boundary", q.concave_boundary},
-                     {"hull_alpha", q.hull_alpha}, {"seed", q.seed}};
+                     {"hull_alpha", q.hull_alpha}, {"boundary", std::string(ToString(q.boundary))},
+                     {"seed", q.seed}};
   return j.dump(2) + "\n";
 }
 

@@ -81,6 +81,162 @@ std::vector<Vec2> SimplifyRing(const std::vector<Vec2>& ring, double tol) {
   return out;
 }
 
+// Occupancy raster with a margin, row-major (x fastest).
+struct Raster {
+  int nx = 0, ny = 0;
+  std::vector<char> on;
+  char At(int x, int y) const { return x >= 0 && y >= 0 && x < nx && y < ny && on[static_cast<std::size_t>(y) * nx + x]; }
+};
+
+// Dilation (grow) or erosion (!grow) by a (2r+1)² square, separably with
+// running counts along rows, then columns.
+void Morph(Raster* g, int r, bool grow) {
+  const int w = 2 * r + 1;
+  std::vector<char> tmp(g->on.size());
+  for (int pass = 0; pass < 2; ++pass) {
+    const int n = pass == 0 ? g->nx : g->ny, lines = pass == 0 ? g->ny : g->nx;
+    const std::size_t along = pass == 0 ? 1 : g->nx, across = pass == 0 ? g->nx : 1;
+    std::vector<int> sum(n + 1);
+    for (int l = 0; l < lines; ++l) {
+      const char* in = g->on.data() + l * across;
+      for (int i = 0; i < n; ++i) sum[i + 1] = sum[i] + in[i * along];
+      char* out = tmp.data() + l * across;
+      for (int i = 0; i < n; ++i) {
+        const int c = sum[std::min(n, i + r + 1)] - sum[std::max(0, i - r)];
+        out[i * along] = grow ? c > 0 : c == w;  // outside the raster counts as empty
+      }
+    }
+    g->on.swap(tmp);
+  }
+}
+
+// The cells of the largest 8-connected component, in raster order of its first cell.
+std::vector<char> LargestComponent(const Raster& g, int* first) {
+  std::vector<int> comp(g.on.size(), -1);
+  int best = -1, best_size = 0;
+  std::vector<int> stack;
+  for (std::size_t s = 0; s < g.on.size(); ++s) {
+    if (!g.on[s] || comp[s] >= 0) continue;
+    int size = 0;
+    stack.assign(1, static_cast<int>(s));
+    comp[s] = static_cast<int>(s);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      ++size;
+      const int x = c % g.nx, y = c / g.nx;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!g.At(x + dx, y + dy)) continue;
+          const int d = (y + dy) * g.nx + x + dx;
+          if (comp[d] < 0) comp[d] = static_cast<int>(s), stack.push_back(d);
+        }
+    }
+    if (size > best_size) best_size = size, best = static_cast<int>(s);
+  }
+  std::vector<char> in(g.on.size(), 0);
+  for (std::size_t c = 0; c < in.size(); ++c) in[c] = best >= 0 && comp[c] == best;
+  *first = best;
+  return in;
+}
+
+// Moore-neighbour tracing of the outer boundary of `in` from its first cell
+// in raster order: the boundary cells in order, one turn, as (x, y).
+std::vector<Eigen::Vector2i> TraceBoundary(const Raster& g, const std::vector<char>& in, int start) {
+  static const int kDx[8] = {-1, -1, 0, 1, 1, 1, 0, -1};  // W, NW, N, NE, E, SE, S, SW (y down)
+  static const int kDy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+  auto inside = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < g.nx && y < g.ny && in[static_cast<std::size_t>(y) * g.nx + x];
+  };
+  const Eigen::Vector2i s(start % g.nx, start / g.nx);
+  std::vector<Eigen::Vector2i> ring{s};
+  Eigen::Vector2i c = s;
+  int from = 0;  // direction from c of the background cell it was entered from (W of the first cell)
+  const std::size_t limit = 4 * in.size() + 8;
+  while (ring.size() < limit) {
+    int k = 0;
+    while (k < 8 && !inside(c.x() + kDx[(from + 1 + k) % 8], c.y() + kDy[(from + 1 + k) % 8])) ++k;
+    if (k == 8) break;  // a single cell
+    const int d = (from + 1 + k) % 8, back = (from + k) % 8;
+    const Eigen::Vector2i next(c.x() + kDx[d], c.y() + kDy[d]);
+    const Eigen::Vector2i b(c.x() + kDx[back], c.y() + kDy[back]);  // background, next to `next`
+    if (c == s && ring.size() > 1 && next == ring[1]) break;     // Jacob's stop: the first step again
+    for (int e = 0; e < 8; ++e)
+      if (next.x() + kDx[e] == b.x() && next.y() + kDy[e] == b.y()) from = e;
+    ring.push_back(next);
+    c = next;
+  }
+  if (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
+  return ring;
+}
+
+// The points of a plane rasterised (ConcaveHull2D): cells of side `cell`
+// from `origin`, row-major, each with its first point (−1: none).
+struct CellStats {
+  int nx = 0, ny = 0;
+  Vec2 origin = Vec2::Zero();
+  double cell = 0;
+  std::vector<int> first;
+  std::size_t Of(const Vec2& p) const {
+    const int ix = std::min(nx - 1, static_cast<int>((p.x() - origin.x()) / cell));
+    const int iy = std::min(ny - 1, static_cast<int>((p.y() - origin.y()) / cell));
+    return static_cast<std::size_t>(iy) * nx + ix;
+  }
+};
+
+// The traced outer boundary of the largest part of `g` (CellStats' raster with
+// `pad` cells of margin), simplified by Douglas–Peucker to one cell; empty
+// when it is not a simple polygon of 3–400 vertices and at least `least` m².
+// Each boundary cell stands for its points' extreme on the sides that face
+// outwards (a straight edge keeps its points' position, not the cells'),
+// their mean along the others; a cell the closing filled, for its centre.
+std::vector<Vec2> Outline(const std::vector<Vec2>& pts, const CellStats& cs, const Raster& g, int pad,
+                          double least) {
+  int start = -1;
+  const std::vector<char> in = LargestComponent(g, &start);
+  if (start < 0) return {};
+  std::vector<Eigen::Vector2i> cells;
+  for (const Eigen::Vector2i& q : TraceBoundary(g, in, start))  // A P A (a one-cell spur) -> A P
+    if (cells.size() < 2 || cells[cells.size() - 2] != q) cells.push_back(q);
+  // The boundary cells' points: bounding box and mean (one pass over the points).
+  std::vector<int> slot(cs.first.size(), -1);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const int x = cells[i].x() - pad, y = cells[i].y() - pad;
+    if (x >= 0 && y >= 0 && x < cs.nx && y < cs.ny) slot[static_cast<std::size_t>(y) * cs.nx + x] = static_cast<int>(i);
+  }
+  std::vector<Eigen::AlignedBox2d> span(cells.size());
+  std::vector<Vec2> sum(cells.size(), Vec2::Zero());
+  std::vector<int> count(cells.size(), 0);
+  for (const Vec2& p : pts)
+    if (const int k = slot[cs.Of(p)]; k >= 0) span[k].extend(p), sum[k] += p, count[k] += 1;
+  auto outside = [&](int x, int y) { return !g.At(x, y) || !in[static_cast<std::size_t>(y) * g.nx + x]; };
+  std::vector<Vec2> ring;
+  ring.reserve(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const Eigen::Vector2i& q = cells[i];
+    const int x = q.x() - pad, y = q.y() - pad;
+    const std::size_t c = static_cast<std::size_t>(y) * cs.nx + x;
+    // A cell shared by two stretches of the ring (a neck) keeps the last slot: use its centre.
+    if (x < 0 || y < 0 || x >= cs.nx || y >= cs.ny || count[i] == 0 || slot[c] != static_cast<int>(i)) {
+      ring.push_back(cs.origin + cs.cell * Vec2(x + 0.5, y + 0.5));
+      continue;
+    }
+    const int ox = outside(q.x() + 1, q.y()) - outside(q.x() - 1, q.y());
+    const int oy = outside(q.x(), q.y() + 1) - outside(q.x(), q.y() - 1);
+    const Vec2 mean = sum[i] / count[i];
+    ring.emplace_back(ox < 0 ? span[i].min().x() : ox > 0 ? span[i].max().x() : mean.x(),
+                      oy < 0 ? span[i].min().y() : oy > 0 ? span[i].max().y() : mean.y());
+  }
+  // Douglas-Peucker keeps the polygon short: the grasp-volume extents cost
+  // grows with its vertex count.
+  if (ring.size() > 8) {
+    std::vector<Vec2> simple = SimplifyRing(ring, cs.cell);
+    if (simple.size() >= 3 && IsSimple(simple)) ring = std::move(simple);
+  }
+  if (ring.size() < 3 || ring.size() > 400 || std::abs(SignedArea(ring)) < least || !IsSimple(ring)) return {};
+  return ring;
+}
+
 // Standard deviation of 2-D points (x, y) along their minor principal axis.
 double MinorSpread(const pcl::PointCloud<pcl::PointXYZ>& pc) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -96,44 +252,19 @@ double MinorSpread(const pcl::PointCloud<pcl::PointXYZ>& pc) {
   return std::sqrt(std::max(0.0, es.eigenvalues()[0]));
 }
 
-}  // namespace
-
-std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
-  std::vector<Vec2> convex = ConvexHull2D(pts);
-  if (pts.size() < 8 || convex.size() < 3) return convex;
-  // Occupancy raster of the points (cell alpha/4, ≤ 512² cells), first point per cell.
-  const double area = std::abs(SignedArea(convex));
-  Eigen::AlignedBox2d box;
-  for (const Vec2& v : convex) box.extend(v);
-  double cell = 0.25 * alpha, perimeter = 0;
-  for (std::size_t i = 0; i < convex.size(); ++i) perimeter += (convex[(i + 1) % convex.size()] - convex[i]).norm();
-  const Vec2 size = box.sizes();
-  while (size.x() / cell * (size.y() / cell) > 262144.0) cell *= 2;
-  const int nx = static_cast<int>(size.x() / cell) + 1, ny = static_cast<int>(size.y() / cell) + 1;
-  std::vector<int> first(static_cast<std::size_t>(nx) * ny, -1);
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const int ix = std::min(nx - 1, static_cast<int>((pts[i].x() - box.min().x()) / cell));
-    const int iy = std::min(ny - 1, static_cast<int>((pts[i].y() - box.min().y()) / cell));
-    int& f = first[static_cast<std::size_t>(iy) * nx + ix];
-    if (f < 0) { f = static_cast<int>(i); ++n; }
-  }
-  // Nearly convex point sets (most box faces and table tops) keep the convex
-  // hull: the raster, less the half cell that rasterising adds along the
-  // boundary, covers at least 90 % of it. This skips qhull for them (about
-  // 0.6 ms per plane).
-  if (static_cast<double>(n) * cell * cell - 0.5 * perimeter * cell >= 0.9 * area) return convex;
-  // qhull gets every boundary cell's point (a cell with an empty 8-neighbour)
-  // and interior cells on a lattice no coarser than alpha, so the alpha shape
-  // keeps the boundary at raster resolution without all the points.
-  const int stride = std::max(1, static_cast<int>(alpha / cell));
+// Boundary::kAlphaShape: PCL's ConcaveHull (qhull) on every boundary cell's
+// first point and the occupied cells of a lattice no coarser than alpha, its
+// largest ring simplified as Outline's; empty under the same conditions.
+std::vector<Vec2> AlphaShapeRing(const std::vector<Vec2>& pts, const CellStats& cs, double alpha, double least) {
+  const int nx = cs.nx, ny = cs.ny;
+  const int stride = std::max(1, static_cast<int>(alpha / cs.cell));
   pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
   auto occupied = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < nx && y < ny && first[static_cast<std::size_t>(y) * nx + x] >= 0;
+    return x >= 0 && y >= 0 && x < nx && y < ny && cs.first[static_cast<std::size_t>(y) * nx + x] >= 0;
   };
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) {
-      const int f = first[static_cast<std::size_t>(y) * nx + x];
+      const int f = cs.first[static_cast<std::size_t>(y) * nx + x];
       if (f < 0) continue;
       bool keep = x % stride == 0 && y % stride == 0;
       for (int dy = -1; dy <= 1 && !keep; ++dy)
@@ -142,8 +273,8 @@ std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
     }
   // qhull (which PCL lets write to stderr) is never given degenerate input:
   // fewer than 8 points, or a strip under about two cells wide (a noise-free
-  // row of points is exactly collinear); its convex hull is the boundary.
-  if (pc->size() < 8 || MinorSpread(*pc) < 0.5 * cell) return convex;
+  // row of points is exactly collinear).
+  if (pc->size() < 8 || MinorSpread(*pc) < 0.5 * cs.cell) return {};
   pcl::ConcaveHull<pcl::PointXYZ> ch;
   ch.setInputCloud(pc);
   ch.setAlpha(alpha);
@@ -153,7 +284,7 @@ std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
   try {
     ch.reconstruct(hull, polys);
   } catch (...) {
-    return convex;
+    return {};
   }
   std::vector<Vec2> best;
   double best_area = 0;
@@ -164,16 +295,67 @@ std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha) {
     const double a = std::abs(SignedArea(poly));
     if (poly.size() >= 3 && a > best_area) { best_area = a; best = std::move(poly); }
   }
-  // Douglas-Peucker (tolerance one raster cell) keeps the polygon short: the
-  // grasp-volume extents cost grows with its vertex count.
   if (best.size() > 8) {
-    std::vector<Vec2> simple = SimplifyRing(best, cell);
+    std::vector<Vec2> simple = SimplifyRing(best, cs.cell);
     if (simple.size() >= 3 && IsSimple(simple)) best = std::move(simple);
   }
-  // A hull that lost most of the area, or is not simple, is worse than the convex one.
-  if (best.size() < 3 || best_area < 0.5 * std::abs(SignedArea(convex)) || best.size() > 400 ||
-      !IsSimple(best))
-    return convex;
+  if (best.size() < 3 || best_area < least || best.size() > 400 || !IsSimple(best)) return {};
+  return best;
+}
+
+}  // namespace
+
+std::vector<Vec2> ConcaveHull2D(const std::vector<Vec2>& pts, double alpha, Boundary method) {
+  std::vector<Vec2> convex = ConvexHull2D(pts);
+  if (pts.size() < 8 || convex.size() < 3) return convex;
+  // Occupancy raster of the points (cell alpha/4, ≤ 512² cells).
+  const double area = std::abs(SignedArea(convex));
+  Eigen::AlignedBox2d box;
+  for (const Vec2& v : convex) box.extend(v);
+  double cell = 0.25 * alpha, perimeter = 0;
+  for (std::size_t i = 0; i < convex.size(); ++i) perimeter += (convex[(i + 1) % convex.size()] - convex[i]).norm();
+  const Vec2 size = box.sizes();
+  while (size.x() / cell * (size.y() / cell) > 262144.0) cell *= 2;
+  const int nx = static_cast<int>(size.x() / cell) + 1, ny = static_cast<int>(size.y() / cell) + 1;
+  CellStats cs;
+  cs.nx = nx, cs.ny = ny, cs.origin = box.min(), cs.cell = cell;
+  cs.first.assign(static_cast<std::size_t>(nx) * ny, -1);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    int& f = cs.first[cs.Of(pts[i])];
+    if (f < 0) { f = static_cast<int>(i); ++n; }
+  }
+  // Nearly convex point sets (most box faces and table tops) keep the convex
+  // hull: the raster, less the half cell that rasterising adds along the
+  // boundary, covers at least 90 % of it.
+  if (static_cast<double>(n) * cell * cell - 0.5 * perimeter * cell >= 0.9 * area) return convex;
+  const double least = 0.5 * area;  // a ring that lost half the area is worse than the convex hull
+  if (method == Boundary::kAlphaShape) {
+    std::vector<Vec2> ring = AlphaShapeRing(pts, cs, alpha, least);
+    if (ring.empty()) return convex;
+    if (SignedArea(ring) < 0) std::reverse(ring.begin(), ring.end());
+    return ring;
+  }
+  // The outline at raster resolution: the occupied cells closed by alpha (gaps
+  // narrower than 2·alpha bridged, as in an alpha shape); where its ring
+  // folds or crosses itself (spurs one cell wide), the same opened by one cell.
+  const int r = std::max(1, static_cast<int>(std::lround(alpha / cell))), pad = r + 2;
+  Raster g;
+  g.nx = nx + 2 * pad;
+  g.ny = ny + 2 * pad;
+  g.on.assign(static_cast<std::size_t>(g.nx) * g.ny, 0);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      g.on[static_cast<std::size_t>(y + pad) * g.nx + x + pad] = cs.first[static_cast<std::size_t>(y) * nx + x] >= 0;
+  Morph(&g, r, true);
+  Morph(&g, r, false);
+  std::vector<Vec2> best = Outline(pts, cs, g, pad, least);
+  if (best.empty()) {
+    Morph(&g, 1, false);
+    Morph(&g, 1, true);
+    best = Outline(pts, cs, g, pad, least);
+  }
+  if (best.empty()) return convex;
   if (SignedArea(best) < 0) std::reverse(best.begin(), best.end());
   return best;
 }
@@ -345,7 +527,7 @@ bool ToPrimitive(const Context& cx, const Fitted& ft, const Vec3& up, geometry::
         const Vec3 q = P[i].cast<double>() - o;
         uv.emplace_back(q.dot(e1), q.dot(e2));
       }
-      std::vector<Vec2> hull = cx.o.concave_boundary ? ConcaveHull2D(uv, cx.o.hull_alpha) : ConvexHull2D(uv);
+      std::vector<Vec2> hull = cx.o.concave_boundary ? ConcaveHull2D(uv, cx.o.hull_alpha, cx.o.boundary) : ConvexHull2D(uv);
       if (hull.size() < 3) return false;
       for (const Vec2& h : hull) pl.polygon.push_back(o + h.x() * e1 + h.y() * e2);
       pl.thickness = std::max(0.004, 4 * ft.rms);

@@ -277,8 +277,9 @@ TEST(RealDataTest, NoiseFreeSimulatedFrameGivesTrueSizes) {
 }
 
 // mosd-val (41 frames never tuned on): WOv over objects per category and in
-// all, with the default preset and with the graph preset (docs/RESULTS.md
-// §10, 2026-12-18). Floors: the measured figures less 0.03.
+// all, with the default preset, the organized preset (the default before)
+// and the graph preset (docs/RESULTS.md §10, 2026-12-18). Floors: the
+// measured figures less 0.03.
 TEST(RealDataTest, MosdValObjectQualityFloorsPerCategory) {
   AFFORD_REQUIRE_DATASET("mosd-val");
   struct Floors {
@@ -287,7 +288,10 @@ TEST(RealDataTest, MosdValObjectQualityFloorsPerCategory) {
     std::map<std::string, double> category;
   };
   const Floors presets[] = {
-      {"default", 0.823, 0.82,
+      {"default", 0.912, 0.837,
+       {{"boxes", 0.956}, {"complex", 0.869}, {"cylindric", 0.937}, {"mixed", 0.826}, {"occluded", 0.951},
+        {"stacked_boxes", 0.937}}},
+      {"organized", 0.823, 0.82,
        {{"boxes", 0.903}, {"complex", 0.798}, {"cylindric", 0.687}, {"mixed", 0.754}, {"occluded", 0.899},
         {"stacked_boxes", 0.926}}},
       {"graph", 0.914, 0.849,
@@ -335,8 +339,8 @@ TEST(RealDataTest, UnorganizedScanFindsZUp) {
   ASSERT_TRUE(p.ok()) << p.message();
   EXPECT_GT(p->up.z(), std::cos(10.0 * M_PI / 180)) << p->up.transpose();
   // The graph segmentation: about one segment per surface (PCL region
-  // growing, which it replaces here, made 2,622 segments of this scan).
-  EXPECT_NE(note.find("graph"), std::string::npos) << note;
+  // growing, which it replaced here, made 2,622 segments of this scan).
+  EXPECT_TRUE(note.empty()) << note;
   EXPECT_LT(p->segments, 100);
   // The floor is one surface: every upward-facing plane of a quarter of the
   // largest one's inliers or more that lies within 10 cm of its height is in

@@ -84,7 +84,7 @@ Result<PerceivedScene> PerceiveIntoMemory(const sim::World& world, const std::st
     ps.cloud = std::move(views->front().cloud);
   }
   if (!o.view.empty() || (!o.file.empty() && ps.cloud.organized())) {  // one frame: finer than the registered grid
-    po = perception::DefaultOptions();
+    po = perception::OrganizedOptions();
     po.up = Eigen::Vector3d::UnitZ();
     po.threads = o.threads;
   }

@@ -41,8 +41,13 @@ struct PipelineOptions {
   Status Validate() const;
 };
 
-// Default options for organized clouds (fast path) and the thesis reference.
-PipelineOptions DefaultOptions();    // organized segmentation + fit (data/presets/default.json)
+// The shipped default (every cloud; data/presets/default.json) and the thesis reference.
+PipelineOptions DefaultOptions();    // k-NN normals + graph segmentation + fit (data/presets/default.json)
+// The default until 2026-12-18 (data/presets/organized.json): 2-px grid,
+// integral-image normals, the organized segmentation. The autonomous
+// strategies perceive single simulated views with it: their scenarios were
+// tuned on its segments (docs/DECISIONS.md 37).
+PipelineOptions OrganizedOptions();
 PipelineOptions ThesisOptions();     // voxel 2 cm, k-NN normals, LCCP, Algorithm 1, 1 thread
 // Registered (unorganized) scenes of several simulated head views: the
 // default preset on PCL's 2 cm voxel grid, region segmentation, up = +z

@@ -20,7 +20,7 @@ namespace afford::perception {
 
 Result<PipelineOptions> ParsePreset(std::string_view json_text, std::string_view source_name);
 Result<PipelineOptions> LoadPreset(const std::string& path);
-// A shipped preset name ("default", "thesis", "region", "euclidean", "none")
+// A shipped preset name ("default", "organized", "graph", "thesis", "lccp", "region", "euclidean", "none")
 // from data/presets/, or a path.
 Result<PipelineOptions> LoadPresetByName(const std::string& name_or_path);
 std::string PresetToJson(const PipelineOptions& o);

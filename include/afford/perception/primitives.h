@@ -30,6 +30,14 @@ enum class PrimitiveMethod { kFit, kRansac };
 std::string_view ToString(PrimitiveMethod m);
 Result<PrimitiveMethod> PrimitiveMethodFromString(std::string_view s);
 
+// How a plane's concave boundary is found (PERCEPTION.md "S3"): kRaster,
+// the points' raster closed by alpha and traced (ours, the default);
+// kAlphaShape, PCL's ConcaveHull (qhull) on the raster's boundary cells (the
+// organized preset and the strategies' scenes, DECISIONS 38).
+enum class Boundary { kRaster, kAlphaShape };
+std::string_view ToString(Boundary b);
+Result<Boundary> BoundaryFromString(std::string_view s);
+
 struct PrimitiveOptions {
   PrimitiveMethod method = PrimitiveMethod::kFit;
   // Inlier distance (m) at 1 m depth; grows with depth² (Kinect noise model):
@@ -88,10 +96,11 @@ struct PrimitiveOptions {
   bool thin_planes = true;
   int thin_plane_parts = 3;
   double thin_plane_rim = 0.9;
-  // Plane boundary polygon: the concave hull (PCL ConcaveHull, alpha
-  // `hull_alpha`) of the projected inliers (SPEC §5); false: the convex hull.
+  // Plane boundary polygon: the concave hull (radius `hull_alpha`) of the
+  // projected inliers (SPEC §5), found by `boundary`; false: the convex hull.
   bool concave_boundary = true;
   double hull_alpha = 0.05;        // m
+  Boundary boundary = Boundary::kRaster;
   unsigned seed = 1;
   int threads = 0;
   Status Validate() const;
@@ -110,11 +119,12 @@ Result<PrimitiveSet> ExtractPrimitives(const Frame& frame, const Segmentation& s
                                        const Eigen::Vector3d& up);
 
 // Plane polygon helpers (exposed for tests). Boundary of 2-D points: the
-// concave hull (PCL ConcaveHull, alpha shape with radius `alpha` (m), of at
-// most ~600 of the points), the largest simple ring; falls back to the convex
-// hull when the alpha shape is degenerate, not simple or loses over half the
-// area. Counter-clockwise, ≥ 3 vertices if the input spans an area.
+// convex hull when the points' raster (cell alpha/4) nearly fills it, else
+// the concave hull of radius `alpha` (m) by `method`, the outer ring; falls
+// back to the convex hull when that ring is degenerate, not simple or loses
+// over half the area. Counter-clockwise, ≥ 3 vertices if the input spans an area.
 std::vector<Eigen::Vector2d> ConvexHull2D(std::vector<Eigen::Vector2d> pts);
-std::vector<Eigen::Vector2d> ConcaveHull2D(const std::vector<Eigen::Vector2d>& pts, double alpha);
+std::vector<Eigen::Vector2d> ConcaveHull2D(const std::vector<Eigen::Vector2d>& pts, double alpha,
+                                           Boundary method = Boundary::kRaster);
 
 }  // namespace afford::perception
