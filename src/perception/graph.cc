@@ -41,13 +41,13 @@ std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int
   return nb;
 }
 
-std::vector<int> GridKnnGraph(const Frame& f, int k, int threads) {
-  const int M = static_cast<int>(f.size());
-  std::vector<int> nb(static_cast<std::size_t>(M) * k, -1);
+namespace {
+
+// The offsets (dy, dx) of the smallest square window with at least 3k cells
+// besides its centre, nearest first (ties in row order).
+std::vector<std::pair<int, int>> NearestFirstWindow(int k, int* radius) {
   int R = 1;
   while ((2 * R + 1) * (2 * R + 1) - 1 < 3 * k) ++R;
-  // Window offsets nearest first, so that after the first k candidates most
-  // of the others are turned away by one comparison with the k-th best.
   std::vector<std::pair<int, int>> offsets;
   for (int dy = -R; dy <= R; ++dy)
     for (int dx = -R; dx <= R; ++dx)
@@ -55,9 +55,22 @@ std::vector<int> GridKnnGraph(const Frame& f, int k, int threads) {
   std::stable_sort(offsets.begin(), offsets.end(), [](const auto& p, const auto& q) {
     return p.first * p.first + p.second * p.second < q.first * q.first + q.second * q.second;
   });
+  *radius = R;
+  return offsets;
+}
+
+}  // namespace
+
+std::vector<int> GridKnnGraph(const Frame& f, int k, int threads) {
+  const int M = static_cast<int>(f.size());
+  std::vector<int> nb(static_cast<std::size_t>(M) * k, -1);
+  // Offsets nearest first: after the first k candidates most of the others
+  // are turned away by one comparison with the k-th best.
+  int R = 0;
+  const std::vector<std::pair<int, int>> offsets = NearestFirstWindow(k, &R);
   const int W = f.grid_width, H = f.grid_height;
-  std::vector<std::ptrdiff_t> step(offsets.size());  // the offsets as cell index differences
-  for (std::size_t i = 0; i < offsets.size(); ++i) step[i] = static_cast<std::ptrdiff_t>(offsets[i].first) * W + offsets[i].second;
+  std::vector<std::ptrdiff_t> step;  // the offsets as cell index differences
+  for (const auto& [dy, dx] : offsets) step.push_back(static_cast<std::ptrdiff_t>(dy) * W + dx);
 #pragma omp parallel num_threads(threads)
   {
     std::vector<float> best_d(k);

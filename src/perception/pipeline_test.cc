@@ -17,6 +17,7 @@
 #include "afford/perception/metrics.h"
 #include "afford/perception/preset.h"
 #include "afford/perception/registration.h"
+#include "graph.h"
 
 namespace afford::perception {
 namespace {
@@ -283,6 +284,39 @@ TEST(PipelineTest, ThesisReferenceFindsTableAndBox) {
   ASSERT_TRUE(p.ok()) << p.message();
   auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_GT(s.wov, 0.85);
+}
+
+// The k-NN graph of a grid frame from its image window: nearest first, and
+// on a Kinect-like frame the same neighbour sets as PCL's k-d tree for
+// nearly every point (they differ where the 15 nearest are not all within
+// 3 cells: at depth steps and grazing angles); the same for any thread count. Measured: 24,138 of 24,933 points (96.8 %).
+TEST(PipelineTest, GridKnnGraphAgreesWithTheKdTree) {
+  const Cloud c = RenderScene(true, 3);
+  PreprocessOptions o;
+  o.voxel_leaf = 0;
+  o.grid_step = 3;
+  o.normals = NormalMethod::kIntegralImage;
+  auto f = Preprocess(c, o);
+  ASSERT_TRUE(f.ok()) << f.message();
+  ASSERT_TRUE(f->on_grid());
+  const int k = 15;
+  const auto window = internal::GridKnnGraph(*f, k, 2);
+  EXPECT_EQ(window, internal::GridKnnGraph(*f, k, 1));
+  const auto tree = internal::KnnGraph(f->points, k, 2);
+  std::size_t same = 0;
+  for (std::size_t a = 0; a < f->size(); ++a) {
+    std::vector<int> w(window.begin() + a * k, window.begin() + (a + 1) * k);
+    std::vector<int> t(tree.begin() + a * k, tree.begin() + (a + 1) * k);
+    for (int j = 1; j < k; ++j)
+      if (w[j] >= 0) {
+        EXPECT_LE((f->points[w[j - 1]] - f->points[a]).squaredNorm(), (f->points[w[j]] - f->points[a]).squaredNorm());
+      }
+    std::sort(w.begin(), w.end());
+    std::sort(t.begin(), t.end());
+    same += w == t;
+  }
+  std::printf("window k-NN graph: %zu of %zu points have the k-d tree's neighbours\n", same, f->size());
+  EXPECT_GT(double(same) / f->size(), 0.9);
 }
 
 // The same frame stored as one row: the default preset falls back to the
