@@ -289,7 +289,8 @@ TEST(PipelineTest, ThesisReferenceFindsTableAndBox) {
 // The k-NN graph of a grid frame from its image window: nearest first, and
 // on a Kinect-like frame the same neighbour sets as PCL's k-d tree for
 // nearly every point (they differ where the 15 nearest are not all within
-// 3 cells: at depth steps and grazing angles); the same for any thread count. Measured: 24,138 of 24,933 points (96.8 %).
+// 3 cells: at depth steps and grazing angles; measured 24,138 of 24,933
+// points, 96.8 %); the same for any thread count.
 TEST(PipelineTest, GridKnnGraphAgreesWithTheKdTree) {
   const Cloud c = RenderScene(true, 3);
   PreprocessOptions o;
