@@ -14,6 +14,7 @@
 #include <map>
 #include <random>
 
+#include "afford/geometry/polygon.h"
 #include "afford/perception/metrics.h"
 #include "afford/perception/preset.h"
 #include "afford/perception/registration.h"
@@ -284,6 +285,48 @@ TEST(PipelineTest, ThesisReferenceFindsTableAndBox) {
   ASSERT_TRUE(p.ok()) << p.message();
   auto s = ScoreSegmentation(c, p->segment_of_point, p->primitive_of_point);
   EXPECT_GT(s.wov, 0.85);
+}
+
+// Concave hulls of awkward point sets — random blobs with holes and gaps,
+// thin strips, rings, points on a line, duplicates, a few points — by either
+// method: always a simple counter-clockwise polygon (or the convex hull of
+// fewer than 3 vertices), never larger than the convex hull and, for the
+// raster trace when not the convex hull, at least half of it (the alpha
+// shape judges its area before simplifying). Fixed seed.
+TEST(PipelineTest, ConcaveHullOfAwkwardPointSetsIsAlwaysASimpleRing) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  int concave = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Eigen::Vector2d> pts;
+    const int kind = trial % 5;
+    const double size = 0.05 + 2.0 * u(rng);
+    const int n = kind == 4 ? 3 + trial % 9 : 200 + int(3000 * u(rng));
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector2d p(size * u(rng), size * u(rng));
+      if (kind == 0 && (p - Eigen::Vector2d(size / 2, size / 2)).norm() < size / 3) continue;  // ring
+      if (kind == 1) p.y() = 0.02 * u(rng);                                                    // strip
+      if (kind == 2) p.y() = 0.5 * p.x();                                                      // a line
+      if (kind == 3 && std::fmod(p.x(), size / 4) < size / 12) continue;                        // bars with gaps
+      pts.push_back(p);
+      if (i % 7 == 0) pts.push_back(p);  // duplicates
+    }
+    const double convex = PolygonArea(ConvexHull2D(pts));
+    for (Boundary method : {Boundary::kRaster, Boundary::kAlphaShape}) {
+      SCOPED_TRACE("trial " + std::to_string(trial) + " " + std::string(ToString(method)));
+      const auto hull = ConcaveHull2D(pts, 0.05, method);
+      if (hull.size() < 3) continue;
+      EXPECT_TRUE(geometry::polygon::IsSimple(hull, 1e-15));
+      const double a = PolygonArea(hull);
+      EXPECT_GE(a, 0);
+      EXPECT_LE(a, convex * (1 + 1e-9) + 1e-12);
+      if (method == Boundary::kRaster && a < convex * (1 - 1e-9)) {
+        EXPECT_GE(a, 0.5 * convex);
+        ++concave;
+      }
+    }
+  }
+  EXPECT_GT(concave, 20);  // the test reaches the traced rings
 }
 
 // The k-NN graph of a grid frame from its image window: nearest first, and

@@ -187,9 +187,6 @@ struct CellStats {
 // The traced outer boundary of the largest part of `g` (CellStats' raster with
 // `pad` cells of margin), simplified by Douglas–Peucker to one cell; empty
 // when it is not a simple polygon of 3–400 vertices and at least `least` m².
-// Each boundary cell stands for its points' extreme on the sides that face
-// outwards (a straight edge keeps its points' position, not the cells'),
-// their mean along the others; a cell the closing filled, for its centre.
 std::vector<Vec2> Outline(const std::vector<Vec2>& pts, const CellStats& cs, const Raster& g, int pad,
                           double least) {
   int start = -1;
@@ -198,34 +195,35 @@ std::vector<Vec2> Outline(const std::vector<Vec2>& pts, const CellStats& cs, con
   std::vector<Eigen::Vector2i> cells;
   for (const Eigen::Vector2i& q : TraceBoundary(g, in, start))  // A P A (a one-cell spur) -> A P
     if (cells.size() < 2 || cells[cells.size() - 2] != q) cells.push_back(q);
-  // The boundary cells' points: bounding box and mean (one pass over the points).
+  // Each boundary cell stands for its point farthest outwards: along the sum
+  // of the offsets to its outside 8-neighbours (one pass over the points). So
+  // every vertex is one of the points (a straight edge lies where its points
+  // do, not on the cells' centres), except for cells only the closing filled,
+  // which give their centre.
+  auto outside = [&](int x, int y) { return !g.At(x, y) || !in[static_cast<std::size_t>(y) * g.nx + x]; };
   std::vector<int> slot(cs.first.size(), -1);
+  std::vector<Vec2> out(cells.size(), Vec2::Zero());
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const int x = cells[i].x() - pad, y = cells[i].y() - pad;
+    const Eigen::Vector2i& q = cells[i];
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if ((dx || dy) && outside(q.x() + dx, q.y() + dy)) out[i] += Vec2(dx, dy);
+    const int x = q.x() - pad, y = q.y() - pad;
     if (x >= 0 && y >= 0 && x < cs.nx && y < cs.ny) slot[static_cast<std::size_t>(y) * cs.nx + x] = static_cast<int>(i);
   }
-  std::vector<Eigen::AlignedBox2d> span(cells.size());
-  std::vector<Vec2> sum(cells.size(), Vec2::Zero());
-  std::vector<int> count(cells.size(), 0);
-  for (const Vec2& p : pts)
-    if (const int k = slot[cs.Of(p)]; k >= 0) span[k].extend(p), sum[k] += p, count[k] += 1;
-  auto outside = [&](int x, int y) { return !g.At(x, y) || !in[static_cast<std::size_t>(y) * g.nx + x]; };
+  std::vector<int> far(cells.size(), -1);
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    const int k = slot[cs.Of(pts[j])];
+    if (k >= 0 && (far[k] < 0 || out[k].dot(pts[j]) > out[k].dot(pts[far[k]]))) far[k] = static_cast<int>(j);
+  }
   std::vector<Vec2> ring;
   ring.reserve(cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const Eigen::Vector2i& q = cells[i];
-    const int x = q.x() - pad, y = q.y() - pad;
-    const std::size_t c = static_cast<std::size_t>(y) * cs.nx + x;
-    // A cell shared by two stretches of the ring (a neck) keeps the last slot: use its centre.
-    if (x < 0 || y < 0 || x >= cs.nx || y >= cs.ny || count[i] == 0 || slot[c] != static_cast<int>(i)) {
-      ring.push_back(cs.origin + cs.cell * Vec2(x + 0.5, y + 0.5));
-      continue;
-    }
-    const int ox = outside(q.x() + 1, q.y()) - outside(q.x() - 1, q.y());
-    const int oy = outside(q.x(), q.y() + 1) - outside(q.x(), q.y() - 1);
-    const Vec2 mean = sum[i] / count[i];
-    ring.emplace_back(ox < 0 ? span[i].min().x() : ox > 0 ? span[i].max().x() : mean.x(),
-                      oy < 0 ? span[i].min().y() : oy > 0 ? span[i].max().y() : mean.y());
+    const int x = cells[i].x() - pad, y = cells[i].y() - pad;
+    // A cell met twice by the ring (a neck) kept its last slot: its centre the first time.
+    const bool own = x >= 0 && y >= 0 && x < cs.nx && y < cs.ny &&
+                     slot[static_cast<std::size_t>(y) * cs.nx + x] == static_cast<int>(i);
+    ring.push_back(own && far[i] >= 0 ? pts[far[i]] : cs.origin + cs.cell * Vec2(x + 0.5, y + 0.5));
   }
   // Douglas-Peucker keeps the polygon short: the grasp-volume extents cost
   // grows with its vertex count.
