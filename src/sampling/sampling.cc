@@ -195,22 +195,25 @@ Result<Sampling> Sample(const geometry::Primitive& p, const Options& o) {
     case geometry::PrimitiveType::kCylinder: SampleCylinder(p, o, &s); break;
     case geometry::PrimitiveType::kSphere: SampleSphere(p, o, &s); break;
   }
-  // Per-pose orientations: x = cos θ·x0 + sin θ·y0, y = z × x, with y0 = z × x0.
+  // Per-pose orientations: x = cos θ·x0 + sin θ·y0, y = z × x, with y0 = z × x0,
+  // i.e. the contact frame [x0 y0 z] turned by θ about its z: q = q0 ⊗ qz(θ).
   const std::size_t C = s.contacts(), R = std::size_t(o.rotations);
   s.qw.resize(C * R); s.qx.resize(C * R); s.qy.resize(C * R); s.qz.resize(C * R);
+  std::vector<Eigen::Quaterniond> turn(R);
+  for (std::size_t k = 0; k < R; ++k) {
+    const double half = std::numbers::pi * double(k) / double(R);
+    turn[k] = Eigen::Quaterniond(std::cos(half), 0, 0, std::sin(half));
+  }
   for (std::size_t c = 0; c < C; ++c) {
     const Vec3 z(s.zx[c], s.zy[c], s.zz[c]);
     const Vec3 x0 = Vec3(s.rx[c], s.ry[c], s.rz[c]).normalized();
-    const Vec3 y0 = z.cross(x0);
+    geometry::Mat3 M;
+    M.col(0) = x0;
+    M.col(1) = z.cross(x0);
+    M.col(2) = z;
+    const Eigen::Quaterniond q0 = Eigen::Quaterniond(M).normalized();
     for (std::size_t k = 0; k < R; ++k) {
-      const double th = 2 * std::numbers::pi * double(k) / double(R);
-      const Vec3 x = std::cos(th) * x0 + std::sin(th) * y0;
-      geometry::Mat3 M;
-      M.col(0) = x;
-      M.col(1) = z.cross(x);
-      M.col(2) = z;
-      Eigen::Quaterniond q(M);
-      q.normalize();
+      Eigen::Quaterniond q = q0 * turn[k];
       if (q.w() < 0) q.coeffs() = -q.coeffs();
       const std::size_t i = c * R + k;
       s.qw[i] = float(q.w()); s.qx[i] = float(q.x()); s.qy[i] = float(q.y()); s.qz[i] = float(q.z());
