@@ -110,8 +110,9 @@ void Morph(Raster* g, int r, bool grow) {
   }
 }
 
-// The cells of the largest 8-connected component, in raster order of its first cell.
-std::vector<char> LargestComponent(const Raster& g, int* first) {
+// The largest 8-connected component of `g` (first: its first cell in raster
+// order, −1 when `g` is empty).
+Raster LargestComponent(const Raster& g, int* first) {
   std::vector<int> comp(g.on.size(), -1);
   int best = -1, best_size = 0;
   std::vector<int> stack;
@@ -134,25 +135,23 @@ std::vector<char> LargestComponent(const Raster& g, int* first) {
     }
     if (size > best_size) best_size = size, best = static_cast<int>(s);
   }
-  std::vector<char> in(g.on.size(), 0);
-  for (std::size_t c = 0; c < in.size(); ++c) in[c] = best >= 0 && comp[c] == best;
+  Raster in{g.nx, g.ny, std::vector<char>(g.on.size(), 0)};
+  for (std::size_t c = 0; c < in.on.size(); ++c) in.on[c] = best >= 0 && comp[c] == best;
   *first = best;
   return in;
 }
 
 // Moore-neighbour tracing of the outer boundary of `in` from its first cell
 // in raster order: the boundary cells in order, one turn, as (x, y).
-std::vector<Eigen::Vector2i> TraceBoundary(const Raster& g, const std::vector<char>& in, int start) {
+std::vector<Eigen::Vector2i> TraceBoundary(const Raster& in, int start) {
   static const int kDx[8] = {-1, -1, 0, 1, 1, 1, 0, -1};  // W, NW, N, NE, E, SE, S, SW (y down)
   static const int kDy[8] = {0, -1, -1, -1, 0, 1, 1, 1};
-  auto inside = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < g.nx && y < g.ny && in[static_cast<std::size_t>(y) * g.nx + x];
-  };
-  const Eigen::Vector2i s(start % g.nx, start / g.nx);
+  auto inside = [&](int x, int y) { return in.At(x, y); };
+  const Eigen::Vector2i s(start % in.nx, start / in.nx);
   std::vector<Eigen::Vector2i> ring{s};
   Eigen::Vector2i c = s;
   int from = 0;  // direction from c of the background cell it was entered from (W of the first cell)
-  const std::size_t limit = 4 * in.size() + 8;
+  const std::size_t limit = 4 * in.on.size() + 8;
   while (ring.size() < limit) {
     int k = 0;
     while (k < 8 && !inside(c.x() + kDx[(from + 1 + k) % 8], c.y() + kDy[(from + 1 + k) % 8])) ++k;
@@ -168,6 +167,20 @@ std::vector<Eigen::Vector2i> TraceBoundary(const Raster& g, const std::vector<ch
   }
   if (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
   return ring;
+}
+
+// Douglas-Peucker (tolerance one raster cell) keeps a ring short, when it
+// stays simple: the grasp-volume extents cost grows with its vertex count.
+void Simplify(std::vector<Vec2>* ring, double cell) {
+  if (ring->size() <= 8) return;
+  std::vector<Vec2> simple = SimplifyRing(*ring, cell);
+  if (simple.size() >= 3 && IsSimple(simple)) *ring = std::move(simple);
+}
+
+// A concave ring is kept when simple, of 3–400 vertices, and of an area
+// (`area`, m²) of at least `least`; else the convex hull is better.
+bool Acceptable(const std::vector<Vec2>& ring, double area, double least) {
+  return ring.size() >= 3 && ring.size() <= 400 && area >= least && IsSimple(ring);
 }
 
 // The points of a plane rasterised (ConcaveHull2D): cells of side `cell`
@@ -190,24 +203,23 @@ struct CellStats {
 std::vector<Vec2> Outline(const std::vector<Vec2>& pts, const CellStats& cs, const Raster& g, int pad,
                           double least) {
   int start = -1;
-  const std::vector<char> in = LargestComponent(g, &start);
+  const Raster in = LargestComponent(g, &start);
   if (start < 0) return {};
   std::vector<Eigen::Vector2i> cells;
-  for (const Eigen::Vector2i& q : TraceBoundary(g, in, start))  // A P A (a one-cell spur) -> A P
+  for (const Eigen::Vector2i& q : TraceBoundary(in, start))  // A P A (a one-cell spur) -> A P
     if (cells.size() < 2 || cells[cells.size() - 2] != q) cells.push_back(q);
   // Each boundary cell stands for its point farthest outwards: along the sum
   // of the offsets to its outside 8-neighbours (one pass over the points). So
   // every vertex is one of the points (a straight edge lies where its points
   // do, not on the cells' centres), except for cells only the closing filled,
   // which give their centre.
-  auto outside = [&](int x, int y) { return !g.At(x, y) || !in[static_cast<std::size_t>(y) * g.nx + x]; };
   std::vector<int> slot(cs.first.size(), -1);
   std::vector<Vec2> out(cells.size(), Vec2::Zero());
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const Eigen::Vector2i& q = cells[i];
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
-        if ((dx || dy) && outside(q.x() + dx, q.y() + dy)) out[i] += Vec2(dx, dy);
+        if ((dx || dy) && !in.At(q.x() + dx, q.y() + dy)) out[i] += Vec2(dx, dy);
     const int x = q.x() - pad, y = q.y() - pad;
     if (x >= 0 && y >= 0 && x < cs.nx && y < cs.ny) slot[static_cast<std::size_t>(y) * cs.nx + x] = static_cast<int>(i);
   }
@@ -225,14 +237,8 @@ std::vector<Vec2> Outline(const std::vector<Vec2>& pts, const CellStats& cs, con
                      slot[static_cast<std::size_t>(y) * cs.nx + x] == static_cast<int>(i);
     ring.push_back(own && far[i] >= 0 ? pts[far[i]] : cs.origin + cs.cell * Vec2(x + 0.5, y + 0.5));
   }
-  // Douglas-Peucker keeps the polygon short: the grasp-volume extents cost
-  // grows with its vertex count.
-  if (ring.size() > 8) {
-    std::vector<Vec2> simple = SimplifyRing(ring, cs.cell);
-    if (simple.size() >= 3 && IsSimple(simple)) ring = std::move(simple);
-  }
-  if (ring.size() < 3 || ring.size() > 400 || std::abs(SignedArea(ring)) < least || !IsSimple(ring)) return {};
-  return ring;
+  Simplify(&ring, cs.cell);
+  return Acceptable(ring, std::abs(SignedArea(ring)), least) ? ring : std::vector<Vec2>{};
 }
 
 // Standard deviation of 2-D points (x, y) along their minor principal axis.
@@ -252,7 +258,8 @@ double MinorSpread(const pcl::PointCloud<pcl::PointXYZ>& pc) {
 
 // Boundary::kAlphaShape: PCL's ConcaveHull (qhull) on every boundary cell's
 // first point and the occupied cells of a lattice no coarser than alpha, its
-// largest ring simplified as Outline's; empty under the same conditions.
+// largest ring simplified as Outline's and judged by its area before that;
+// empty when not Acceptable.
 std::vector<Vec2> AlphaShapeRing(const std::vector<Vec2>& pts, const CellStats& cs, double alpha, double least) {
   const int nx = cs.nx, ny = cs.ny;
   const int stride = std::max(1, static_cast<int>(alpha / cs.cell));
@@ -293,12 +300,8 @@ std::vector<Vec2> AlphaShapeRing(const std::vector<Vec2>& pts, const CellStats& 
     const double a = std::abs(SignedArea(poly));
     if (poly.size() >= 3 && a > best_area) { best_area = a; best = std::move(poly); }
   }
-  if (best.size() > 8) {
-    std::vector<Vec2> simple = SimplifyRing(best, cs.cell);
-    if (simple.size() >= 3 && IsSimple(simple)) best = std::move(simple);
-  }
-  if (best.size() < 3 || best_area < least || best.size() > 400 || !IsSimple(best)) return {};
-  return best;
+  Simplify(&best, cs.cell);
+  return Acceptable(best, best_area, least) ? best : std::vector<Vec2>{};
 }
 
 }  // namespace
