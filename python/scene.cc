@@ -65,7 +65,8 @@ py::tuple Poses(const py::object& self, int primitive) {
   for (std::size_t j = 0; j < smp.size(); ++j) {
     const std::size_t c = smp.contact_of(j);
     p[3 * j] = smp.cx[c], p[3 * j + 1] = smp.cy[c], p[3 * j + 2] = smp.cz[c];
-    q[4 * j] = smp.qw[j], q[4 * j + 1] = smp.qx[j], q[4 * j + 2] = smp.qy[j], q[4 * j + 3] = smp.qz[j];
+    const auto qj = smp.Quaternion(j);
+    std::copy(qj.begin(), qj.end(), q + 4 * j);
   }
   return py::make_tuple(pos, rot);
 }
@@ -96,7 +97,8 @@ std::vector<Best> CollectBest(const SceneResult& s, int node, std::optional<int>
 void PoseAt(const sampling::Sampling& smp, std::uint32_t pose, float* p, float* q) {
   const std::size_t c = smp.contact_of(pose);
   p[0] = smp.cx[c], p[1] = smp.cy[c], p[2] = smp.cz[c];
-  q[0] = smp.qw[pose], q[1] = smp.qx[pose], q[2] = smp.qy[pose], q[3] = smp.qz[pose];
+  const auto qp = smp.Quaternion(pose);
+  std::copy(qp.begin(), qp.end(), q);
 }
 
 // Best poses (pose-level: index (k,), position (k, 3), rotation (k, 4)) or

@@ -65,7 +65,7 @@ Observation RandomSelective(const FusedScene& f, std::mt19937& rng, const char* 
   const std::size_t i = rng() % s.size(), c = s.contact_of(i);
   Pose x;
   x.t = {s.cx[c], s.cy[c], s.cz[c]};
-  x.q = {s.qw[i], s.qx[i], s.qy[i], s.qz[i]};
+  x.q = s.Quaternion(i);
   return Selective(node, f.primitive(p).id, x, rng() % 2 == 0, kEtaValidation);
 }
 

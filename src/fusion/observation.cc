@@ -314,7 +314,8 @@ void Spread(const Observation& o, const sampling::Sampling& s, const ContactInde
         if (pos <= log_cut) continue;  // no rotation can bring δ above the cutoff
         for (std::size_t r = 0; r < R; ++r) {
           const std::size_t i = c * R + r;
-          const float dot = std::fabs(s.qw[i] * qr[0] + s.qx[i] * qr[1] + s.qy[i] * qr[2] + s.qz[i] * qr[3]);
+          const auto q = s.Quaternion(i);
+          const float dot = std::fabs(q[0] * qr[0] + q[1] * qr[1] + q[2] * qr[2] + q[3] * qr[3]);
           const float ex = pos + kappa * (std::fmin(dot, 1.0f) - 1.0f);
           if (ex <= log_cut) continue;  // exp only where δ can pass
           const float delta = std::exp(ex);

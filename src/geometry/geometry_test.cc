@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <numbers>
 
 #include "afford/geometry/primitive.h"
@@ -221,6 +224,53 @@ TEST(Polygon, ChordAndContainment) {
   EXPECT_NEAR(p, 0.5, 1e-12);
   EXPECT_NEAR(polygon::SignedArea(L), 3.0, 1e-12);
   EXPECT_TRUE(polygon::IsSimple(L));
+}
+
+// The bucketed chords give ChordSoA's bits for every query: random star
+// polygons (3–300 vertices, far from the origin, some with repeated and
+// collinear vertices), the sampling's directions and random ones, points
+// inside and outside, and lines through vertices (the slack's case).
+TEST(Polygon, ChordIndexGivesTheSameBitsAsChordSoA) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.f, 1.f);
+  int hits = 0, queries = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 3 + int(rng() % 298);
+    const float cx = 20 * unit(rng) - 10, cy = 20 * unit(rng) - 10, r0 = 0.05f + 5 * unit(rng);
+    std::vector<float> x(std::size_t(n) + 1), y(std::size_t(n) + 1);
+    for (int i = 0; i < n; ++i) {
+      const float a = 2 * float(std::numbers::pi) * float(i) / float(n);
+      const float r = trial % 5 == 0 ? r0 : r0 * (0.2f + unit(rng));  // every 5th convex
+      x[std::size_t(i)] = cx + r * std::cos(a);
+      y[std::size_t(i)] = cy + r * std::sin(a);
+      if (trial % 7 == 0 && i > 0 && i % 3 == 0) { x[std::size_t(i)] = x[std::size_t(i) - 1]; y[std::size_t(i)] = y[std::size_t(i) - 1]; }
+    }
+    x[std::size_t(n)] = x[0];
+    y[std::size_t(n)] = y[0];
+    for (int d = 0; d < 12; ++d) {
+      const float th = d < 8 ? float(std::numbers::pi) * float(d) / 8 : 2 * float(std::numbers::pi) * unit(rng);
+      const float dx = std::cos(th), dy = (trial % 2 ? -1.f : 1.f) * std::sin(th);
+      const polygon::ChordIndex index(x.data(), y.data(), n, dx, dy);
+      for (int k = 0; k < 60; ++k) {
+        float qx = cx + 2.4f * r0 * (unit(rng) - 0.5f), qy = cy + 2.4f * r0 * (unit(rng) - 0.5f);
+        if (k % 4 == 0) {  // on the line through a vertex along d
+          const int v = int(rng() % std::uint32_t(n));
+          const float t = r0 * (unit(rng) - 0.5f);
+          qx = x[std::size_t(v)] + t * dx;
+          qy = y[std::size_t(v)] + t * dy;
+        }
+        float p0, m0, p1, m1;
+        polygon::ChordSoA(x.data(), y.data(), n, qx, qy, dx, dy, &p0, &m0);
+        index.Chord(qx, qy, &p1, &m1);
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(p0), std::bit_cast<std::uint32_t>(p1))
+            << "trial " << trial << " direction " << d << " query " << k;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(m0), std::bit_cast<std::uint32_t>(m1));
+        hits += std::isfinite(p0) && std::isfinite(m0);
+        ++queries;
+      }
+    }
+  }
+  EXPECT_GT(hits, queries / 3);  // most lines do meet the polygon
 }
 
 TEST(Properties, SolidDistanceIsZeroInsideAndEuclideanOutside) {

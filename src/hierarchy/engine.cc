@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <map>
 #include <numbers>
 #include <unordered_map>
@@ -402,6 +403,7 @@ struct Workspace {
   std::vector<float> b, d;  // (slots × kBlock) scratch
   std::vector<float> in;    // (inputs × kBlock)
   std::vector<float> e;     // (kBlock) E(a+) scratch for statistics
+  std::vector<float> ext;   // extents of a block's whole contacts (grown on demand)
   std::vector<std::uint32_t> i, j;  // pair indices (kBlock)
   std::vector<float*> pb, pd;       // (slots): where each slot lives for this block
   // Grows the buffers (never shrinks, never clears: every slot is written
@@ -666,17 +668,43 @@ std::vector<Mass> PrimitiveValues(const Hierarchy& h, const EvalContext& c, std:
   return values;
 }
 
-// Loads the pose-level inputs of poses [first, first + n) into the workspace.
-void LoadPoseInputs(const StageProgram& sp, const sampling::Sampling& s,
-                    const sampling::ExtentFields& ex, const float up[3], const std::uint32_t* idx,
-                    std::size_t first, std::size_t n, Workspace& ws) {
-  const float* src[4] = {ex.vxs.data(), ex.vxa.data(), ex.vys.data(), ex.vya.data()};
+// Computes the grasp-volume extents of poses [first, first + n) into the
+// workspace's inputs: straight into them when the block holds whole
+// contacts, else through the extents scratch (contacts cut by the block).
+void BlockExtents(const sampling::ExtentsKernel& kernel, std::size_t R, std::size_t first, std::size_t n,
+                  Workspace& ws) {
+  const std::size_t c0 = first / R, c1 = (first + n + R - 1) / R;
+  if (first % R == 0 && n % R == 0) {
+    kernel.Compute(c0, c1, {ws.In(0), ws.In(1), ws.In(2), ws.In(3), first});
+    return;
+  }
+  const std::size_t m = (c1 - c0) * R;
+  if (ws.ext.size() < 4 * m) ws.ext.resize(4 * m);
+  float* e = ws.ext.data();
+  kernel.Compute(c0, c1, {e, e + m, e + 2 * m, e + 3 * m, c0 * R});
   for (int k = 0; k < 4; ++k) {
-    float* dst = ws.In(k);
-    if (idx) {
-      for (std::size_t q = 0; q < n; ++q) dst[q] = src[k][idx[q]];
-    } else {
-      std::copy(src[k] + first, src[k] + first + n, dst);
+    const float* src = e + std::size_t(k) * m + (first - c0 * R);
+    std::copy(src, src + n, ws.In(k));
+  }
+}
+
+// Loads the pose-level inputs of poses [first, first + n) (or of idx[0..n))
+// into the workspace. Extents come from `ex` when it holds all N poses, else
+// `kernel` computes them for the block (poses [first, first + n) only).
+void LoadPoseInputs(const StageProgram& sp, const sampling::Sampling& s, const sampling::ExtentFields& ex,
+                    const sampling::ExtentsKernel* kernel, const float up[3], const std::uint32_t* idx,
+                    std::size_t first, std::size_t n, Workspace& ws) {
+  if (ex.vxs.size() != s.size()) {
+    BlockExtents(*kernel, std::size_t(s.rotations), first, n, ws);
+  } else {
+    const float* src[4] = {ex.vxs.data(), ex.vxa.data(), ex.vys.data(), ex.vya.data()};
+    for (int k = 0; k < 4; ++k) {
+      float* dst = ws.In(k);
+      if (idx) {
+        for (std::size_t q = 0; q < n; ++q) dst[q] = src[k][idx[q]];
+      } else {
+        std::copy(src[k] + first, src[k] + first + n, dst);
+      }
     }
   }
   if (sp.uses_pose_z) {
@@ -714,17 +742,23 @@ void Evaluator::EvaluateInto(const geometry::Primitive& p, const sampling::Sampl
   out.pair_candidate_poses = out.pairs_evaluated = 0;
   const int threads = ThreadCount(options_.threads);
   const auto t0 = std::chrono::steady_clock::now();
-  // Grasp-volume extents (buffers reused when the size matches).
+  // Grasp-volume extents: (N) arrays when fields are kept (buffers reused
+  // when the size matches); else each block computes its own (RunStages).
   const std::size_t N = s.size(), C = s.contacts();
-  out.extents.vxs.resize(N); out.extents.vxa.resize(N);
-  out.extents.vys.resize(N); out.extents.vya.resize(N);
-  {
+  if (!options_.keep_fields) {
+    out.extents = sampling::ExtentFields();
+  } else {
+    out.extents.vxs.resize(N); out.extents.vxa.resize(N);
+    out.extents.vys.resize(N); out.extents.vya.resize(N);
+    const sampling::ExtentsKernel kernel(p, s, robot_.beta_F);
+    const sampling::ExtentRefs refs{out.extents.vxs.data(), out.extents.vxa.data(), out.extents.vys.data(),
+                                    out.extents.vya.data(), 0};
     const std::size_t chunk = 256;
     const std::ptrdiff_t nchunks = std::ptrdiff_t((C + chunk - 1) / chunk);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1 && nchunks >= kMinParallelChunks)
     for (std::ptrdiff_t q = 0; q < nchunks; ++q) {
       const std::size_t c0 = std::size_t(q) * chunk, c1 = std::min(C, c0 + chunk);
-      sampling::ComputeExtentsRange(p, s, robot_.beta_F, c0, c1, &out.extents);
+      kernel.Compute(c0, c1, refs);
     }
   }
   out.extents_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -753,7 +787,7 @@ void Evaluator::UpdatePoses(const geometry::Primitive& p, const sampling::Sampli
   for (std::size_t first = 0; first < poses.size(); first += kBlock) {
     const std::size_t n = std::min(kBlock, poses.size() - first);
     std::copy(poses.begin() + first, poses.begin() + first + n, idx.begin());
-    LoadPoseInputs(prog.pose, s, out->extents, up, idx.data(), 0, n, ws);
+    LoadPoseInputs(prog.pose, s, out->extents, nullptr, up, idx.data(), 0, n, ws);
     EvidenceFn ev;
     if (evidence) {
       ev = [&](int node, float* b, float* d, std::size_t m) {
@@ -919,7 +953,7 @@ struct PairStage {
     std::vector<float> yx(NC), yy(NC), yz(NC);
     for (std::size_t q = 0; q < NC; ++q) {
       const std::uint32_t i = c.poses[q];
-      const float w = s.qw[i], x = s.qx[i], y = s.qy[i], z = s.qz[i];
+      const auto [w, x, y, z] = s.Quaternion(i);
       yx[q] = 2 * (x * y - w * z);
       yy[q] = 1 - 2 * (x * x + z * z);
       yz[q] = 2 * (y * z + w * x);
@@ -968,10 +1002,10 @@ struct PairStage {
                   const std::uint32_t i = c.poses[ws.i[q]], j = c.poses[ws.j[q]];
                   const std::size_t ci = s.contact_of(i), cj = s.contact_of(j);
                   const float ti[3] = {s.cx[ci], s.cy[ci], s.cz[ci]}, tj[3] = {s.cx[cj], s.cy[cj], s.cz[cj]};
-                  const float qi[4] = {s.qw[i], s.qx[i], s.qy[i], s.qz[i]}, qj[4] = {s.qw[j], s.qx[j], s.qy[j], s.qz[j]};
+                  const std::array<float, 4> qi = s.Quaternion(i), qj = s.Quaternion(j);
                   const float *t1 = o.x1.t.data(), *q1 = o.x1.q.data(), *t2 = o.x2.t.data(), *q2 = o.x2.q.data();
-                  const float k1 = belief::Kernel(o.kernel, ti, qi, t1, q1) * belief::Kernel(o.kernel, tj, qj, t2, q2);
-                  const float k2 = belief::Kernel(o.kernel, ti, qi, t2, q2) * belief::Kernel(o.kernel, tj, qj, t1, q1);
+                  const float k1 = belief::Kernel(o.kernel, ti, qi.data(), t1, q1) * belief::Kernel(o.kernel, tj, qj.data(), t2, q2);
+                  const float k2 = belief::Kernel(o.kernel, ti, qi.data(), t2, q2) * belief::Kernel(o.kernel, tj, qj.data(), t1, q1);
                   const auto r = belief::Dempster(Mass{b[q], d[q]}, belief::SpreadObservation(std::max(k1, k2), o.outcome, o.eta));
                   b[q] = r.m.b;
                   d[q] = r.m.d;
@@ -1061,6 +1095,8 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
   std::vector<int> topn(nb * P, 0);
   const float up[3] = {float(options_.up[0]), float(options_.up[1]), float(options_.up[2])};
   const bool in_fields = !compute || P == 0 || out->fields[pose_nodes[0]].size() == N;
+  std::unique_ptr<sampling::ExtentsKernel> kernel;  // extents per block, when not kept
+  if (compute && out->extents.vxs.size() != N) kernel = std::make_unique<sampling::ExtentsKernel>(p, s, robot_.beta_F);
   // Evaluate every block (composition + evidence) and collect statistics.
 #pragma omp parallel num_threads(threads) if (threads > 1 && nb >= kMinParallelBlocks)
   {
@@ -1076,7 +1112,7 @@ void Evaluator::RunStages(const geometry::Primitive& p, const sampling::Sampling
           ws.pb[std::size_t(prog.pose.node_slot[k])] = out->fields[k].b.data() + first;
           ws.pd[std::size_t(prog.pose.node_slot[k])] = out->fields[k].d.data() + first;
         }
-        LoadPoseInputs(prog.pose, s, out->extents, up, nullptr, first, n, ws);
+        LoadPoseInputs(prog.pose, s, out->extents, kernel.get(), up, nullptr, first, n, ws);
         EvidenceFn ev;
         if (evidence) {
           ev = [&](int node, float* b, float* d, std::size_t m) {

@@ -87,27 +87,36 @@ TEST_F(Fixture, SerialAndParallelResultsAreIdentical) {
   EXPECT_EQ(r1.pairs_evaluated, r2.pairs_evaluated);
 }
 
-// Without kept fields and pairs, the blocks are evaluated in scratch memory:
-// the same statistics and best poses, and no (N) fields at all.
+// Without kept fields and pairs, the blocks are evaluated in scratch memory,
+// each computing its own extents (also where a block cuts a contact's
+// rotations: 12 rotations do not divide kBlock): the same statistics and
+// best poses, bit for bit, and no (N) fields or extents at all.
 TEST_F(Fixture, StatisticsWithoutKeptFieldsAreTheSame) {
-  const auto p = Board(1, 1.0, 0.6, 0.02);
-  auto s = *sampling::Sample(p, {});
-  EvaluationOptions kept, scratch;
-  kept.bimanual = scratch.bimanual = false;
-  kept.threads = 1;
-  scratch.threads = 2;
-  scratch.keep_fields = false;
-  const auto a = Evaluator::Create(h, robot, kept)->Evaluate(p, s);
-  const auto b = Evaluator::Create(h, robot, scratch)->Evaluate(p, s);
-  ASSERT_GT(s.size(), 64 * kBlock / 8);
-  for (std::size_t k = 0; k < h.nodes().size(); ++k) {
-    EXPECT_TRUE(b.fields[k].b.empty()) << h.nodes()[k].name;
-    EXPECT_EQ(a.stats[k].sum_e, b.stats[k].sum_e) << h.nodes()[k].name;
-    EXPECT_EQ(a.stats[k].max_e, b.stats[k].max_e) << h.nodes()[k].name;
-    EXPECT_EQ(a.stats[k].above_half, b.stats[k].above_half) << h.nodes()[k].name;
-    ASSERT_EQ(a.best_poses[k].size(), b.best_poses[k].size());
-    for (std::size_t q = 0; q < a.best_poses[k].size(); ++q)
-      EXPECT_EQ(a.best_poses[k][q].index, b.best_poses[k][q].index);
+  const auto p = Board(1, 1.4, 0.8, 0.02);
+  for (int rotations : {16, 12}) {
+    SCOPED_TRACE(rotations);
+    sampling::Options so;
+    so.rotations = rotations;
+    auto s = *sampling::Sample(p, so);
+    EvaluationOptions kept, scratch;
+    kept.bimanual = scratch.bimanual = false;
+    kept.threads = 1;
+    scratch.threads = 2;
+    scratch.keep_fields = false;
+    const auto a = Evaluator::Create(h, robot, kept)->Evaluate(p, s);
+    const auto b = Evaluator::Create(h, robot, scratch)->Evaluate(p, s);
+    ASSERT_GT(s.size(), 64 * kBlock / 8);
+    EXPECT_EQ(a.extents.vxs.size(), s.size());
+    EXPECT_TRUE(b.extents.vxs.empty());
+    for (std::size_t k = 0; k < h.nodes().size(); ++k) {
+      EXPECT_TRUE(b.fields[k].b.empty()) << h.nodes()[k].name;
+      EXPECT_EQ(a.stats[k].sum_e, b.stats[k].sum_e) << h.nodes()[k].name;
+      EXPECT_EQ(a.stats[k].max_e, b.stats[k].max_e) << h.nodes()[k].name;
+      EXPECT_EQ(a.stats[k].above_half, b.stats[k].above_half) << h.nodes()[k].name;
+      ASSERT_EQ(a.best_poses[k].size(), b.best_poses[k].size());
+      for (std::size_t q = 0; q < a.best_poses[k].size(); ++q)
+        EXPECT_EQ(a.best_poses[k][q].index, b.best_poses[k][q].index);
+    }
   }
 }
 

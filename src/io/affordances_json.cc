@@ -16,8 +16,9 @@ double Round(double v, double q = 1e-4) { return std::round(v / q) * q; }
 
 json PoseJson(const sampling::Sampling& s, std::uint32_t i) {
   const std::size_t c = s.contact_of(i);
+  const auto q = s.Quaternion(i);
   return {{"position", {Round(s.cx[c], 1e-5), Round(s.cy[c], 1e-5), Round(s.cz[c], 1e-5)}},
-          {"rotation", {Round(s.qw[i], 1e-6), Round(s.qx[i], 1e-6), Round(s.qy[i], 1e-6), Round(s.qz[i], 1e-6)}}};
+          {"rotation", {Round(q[0], 1e-6), Round(q[1], 1e-6), Round(q[2], 1e-6), Round(q[3], 1e-6)}}};
 }
 
 }  // namespace

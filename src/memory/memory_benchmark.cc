@@ -48,7 +48,7 @@ struct Db {
       const std::size_t i = rng() % s.size(), c = s.contact_of(i);
       fusion::Pose x;
       x.t = {s.cx[c], s.cy[c], s.cz[c]};
-      x.q = {s.qw[i], s.qx[i], s.qy[i], s.qz[i]};
+      x.q = s.Quaternion(i);
       log.push_back(fusion::Selective(nodes[k % 7], loaded.fused.primitive(p).id, x, rng() % 2 == 0));
     }
     (void)m.AddObservations(scene, log).value();

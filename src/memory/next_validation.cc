@@ -44,7 +44,8 @@ Result<NextValidation> ChooseNextValidation(const fusion::FusedScene& f,
   r.rotation = s.rotation_of(r.pose);
   r.kind = s.kind[r.contact];
   r.X_WE.t = {s.cx[r.contact], s.cy[r.contact], s.cz[r.contact]};
-  r.X_WE.q = {s.qw[r.pose], s.qx[r.pose], s.qy[r.pose], s.qz[r.pose]};
+  const auto q = s.Quaternion(r.pose);
+  r.X_WE.q = {q[0], q[1], q[2], q[3]};
   r.choice = std::move(*choice);
   r.candidates = c->b.size();
   r.primitives = c->prims.size();

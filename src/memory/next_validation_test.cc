@@ -41,7 +41,7 @@ TEST(NextValidation, ChoosesASampledPoseWithItsBelief) {
     ASSERT_LT(r->pose, s.size());
     EXPECT_EQ(r->primitive_id, f.primitive(r->primitive_index).id);
     EXPECT_EQ(r->contact, s.contact_of(r->pose));
-    EXPECT_EQ(r->X_WE.q[0], s.qw[r->pose]);
+    EXPECT_EQ(r->X_WE.q[0], s.Quaternion(r->pose)[0]);
     EXPECT_EQ(r->X_WE.t[2], s.cz[r->contact]);
     const auto* fld = f.Field(f.hierarchy().Find("G-Prismatic"), r->primitive_index);
     EXPECT_FLOAT_EQ(static_cast<float>(r->choice.b), fld->b[r->pose]);

@@ -27,7 +27,7 @@ fusion::Pose PoseOf(const sampling::Sampling& s, std::size_t i) {
   fusion::Pose p;
   const std::size_t c = s.contact_of(i);
   p.t = {s.cx[c], s.cy[c], s.cz[c]};
-  p.q = {s.qw[i], s.qx[i], s.qy[i], s.qz[i]};
+  p.q = s.Quaternion(i);
   return p;
 }
 

@@ -3,8 +3,8 @@
 // segments across convex boundaries (the organized path's criteria, on a graph).
 #include "graph.h"
 
+#include <flann/flann.hpp>
 #include <omp.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -21,22 +21,26 @@ std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int
   const int M = static_cast<int>(points.size());
   std::vector<int> nb(static_cast<std::size_t>(M) * k, -1);
   if (M < 2) return nb;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
-  pc->resize(points.size());
-  for (int i = 0; i < M; ++i) (*pc)[i].getVector3fMap() = points[i];
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(pc);
-#pragma omp parallel num_threads(threads)
-  {
-    pcl::Indices idx;
-    std::vector<float> d2;
-#pragma omp for schedule(static)
-    for (int i = 0; i < M; ++i) {
-      const int found = tree.nearestKSearch((*pc)[i], k + 1, idx, d2);
-      int m = 0;
-      for (int j = 0; j < found && m < k; ++j)
-        if (idx[j] != i) nb[static_cast<std::size_t>(i) * k + m++] = idx[j];
-    }
+  // FLANN's single k-d tree with PCL's KdTreeFLANN settings (leaf size 15,
+  // exact, sorted), queried in one batch: the same neighbours as per-point
+  // nearestKSearch calls, without their per-call allocations.
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  flann::Matrix<float> data(const_cast<float*>(points.data()->data()), std::size_t(M), 3);
+  flann::Index<flann::L2_Simple<float>> index(data, flann::KDTreeSingleIndexParams(15));
+  index.buildIndex();
+  const int kq = std::min(k + 1, M);
+  std::vector<int> idx(std::size_t(M) * kq);
+  std::vector<float> d2(std::size_t(M) * kq);
+  flann::Matrix<int> indices(idx.data(), std::size_t(M), std::size_t(kq));
+  flann::Matrix<float> dists(d2.data(), std::size_t(M), std::size_t(kq));
+  flann::SearchParams params(-1, 0.0f, true);
+  params.cores = threads;
+  index.knnSearch(data, indices, dists, std::size_t(kq), params);
+  for (int i = 0; i < M; ++i) {
+    const int* row = idx.data() + std::size_t(i) * kq;
+    int m = 0;
+    for (int j = 0; j < kq && m < k; ++j)
+      if (row[j] != i && row[j] >= 0) nb[static_cast<std::size_t>(i) * k + m++] = row[j];
   }
   return nb;
 }

@@ -39,9 +39,21 @@ Status Options::Validate() const {
   return {};
 }
 
+std::array<float, 4> Sampling::Quaternion(std::size_t i) const {
+  const std::size_t c = contact_of(i);
+  const int k = rotation_of(i);
+  // q_frame ⊗ (cos, 0, 0, sin): the product with qz's zero terms dropped.
+  const double w0 = fw[c], x0 = fx[c], y0 = fy[c], z0 = fz[c];
+  const double ch = half_cos[std::size_t(k)], sh = half_sin[std::size_t(k)];
+  double w = w0 * ch - z0 * sh, x = x0 * ch + y0 * sh, y = y0 * ch - x0 * sh, z = z0 * ch + w0 * sh;
+  if (w < 0) { w = -w; x = -x; y = -y; z = -z; }
+  return {float(w), float(x), float(y), float(z)};
+}
+
 Eigen::Isometry3d Sampling::Pose(std::size_t i) const {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(qw[i], qx[i], qy[i], qz[i]).normalized().toRotationMatrix();
+  const auto q = Quaternion(i);
+  X.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
   X.translation() = Position(i);
   return X;
 }
@@ -52,10 +64,19 @@ Eigen::Vector3d Sampling::Position(std::size_t i) const {
 }
 
 Eigen::Vector3d Sampling::AxisY(std::size_t i) const {
-  return Eigen::Quaterniond(qw[i], qx[i], qy[i], qz[i]).normalized().toRotationMatrix().col(1);
+  const auto q = Quaternion(i);
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix().col(1);
 }
 
 namespace {
+
+// Room for about `contacts` contacts (an estimate: only touched pages cost).
+void Reserve(std::size_t contacts, Sampling* s) {
+  for (auto* v : {&s->cx, &s->cy, &s->cz, &s->zx, &s->zy, &s->zz, &s->rx, &s->ry, &s->rz, &s->u, &s->v, &s->axial})
+    v->reserve(contacts);
+  s->kind.reserve(contacts);
+  s->segment.reserve(contacts);
+}
 
 struct Builder {
   Sampling* s;
@@ -190,21 +211,23 @@ Result<Sampling> Sample(const geometry::Primitive& p, const Options& o) {
   Sampling s;
   s.primitive_id = p.id;
   s.rotations = o.rotations;
+  Reserve(std::size_t(est / o.rotations) + 1, &s);
   switch (p.type()) {
     case geometry::PrimitiveType::kPlane: SamplePlane(p, o, &s); break;
     case geometry::PrimitiveType::kCylinder: SampleCylinder(p, o, &s); break;
     case geometry::PrimitiveType::kSphere: SampleSphere(p, o, &s); break;
   }
-  // Per-pose orientations: x = cos θ·x0 + sin θ·y0, y = z × x, with y0 = z × x0,
-  // i.e. the contact frame [x0 y0 z] turned by θ about its z: q = q0 ⊗ qz(θ).
+  // Contact frames [x0 y0 z] with y0 = z × x0; pose k turns it by θ_k about z
+  // (x = cos θ·x0 + sin θ·y0, y = z × x): see Quaternion().
   const std::size_t C = s.contacts(), R = std::size_t(o.rotations);
-  s.qw.resize(C * R); s.qx.resize(C * R); s.qy.resize(C * R); s.qz.resize(C * R);
-  std::vector<Eigen::Quaterniond> turn(R);
-  for (std::size_t k = 0; k < R; ++k) {
-    const double half = std::numbers::pi * double(k) / double(R);
-    turn[k] = Eigen::Quaterniond(std::cos(half), 0, 0, std::sin(half));
-  }
+  s.fw.resize(C); s.fx.resize(C); s.fy.resize(C); s.fz.resize(C);
   for (std::size_t c = 0; c < C; ++c) {
+    // A plane's face contacts share one frame: computed once per run of them.
+    if (c > 0 && s.zx[c] == s.zx[c - 1] && s.zy[c] == s.zy[c - 1] && s.zz[c] == s.zz[c - 1] &&
+        s.rx[c] == s.rx[c - 1] && s.ry[c] == s.ry[c - 1] && s.rz[c] == s.rz[c - 1]) {
+      s.fw[c] = s.fw[c - 1]; s.fx[c] = s.fx[c - 1]; s.fy[c] = s.fy[c - 1]; s.fz[c] = s.fz[c - 1];
+      continue;
+    }
     const Vec3 z(s.zx[c], s.zy[c], s.zz[c]);
     const Vec3 x0 = Vec3(s.rx[c], s.ry[c], s.rz[c]).normalized();
     geometry::Mat3 M;
@@ -212,12 +235,13 @@ Result<Sampling> Sample(const geometry::Primitive& p, const Options& o) {
     M.col(1) = z.cross(x0);
     M.col(2) = z;
     const Eigen::Quaterniond q0 = Eigen::Quaterniond(M).normalized();
-    for (std::size_t k = 0; k < R; ++k) {
-      Eigen::Quaterniond q = q0 * turn[k];
-      if (q.w() < 0) q.coeffs() = -q.coeffs();
-      const std::size_t i = c * R + k;
-      s.qw[i] = float(q.w()); s.qx[i] = float(q.x()); s.qy[i] = float(q.y()); s.qz[i] = float(q.z());
-    }
+    s.fw[c] = q0.w(); s.fx[c] = q0.x(); s.fy[c] = q0.y(); s.fz[c] = q0.z();
+  }
+  s.half_cos.resize(R); s.half_sin.resize(R);
+  for (std::size_t k = 0; k < R; ++k) {
+    const double half = std::numbers::pi * double(k) / double(R);
+    s.half_cos[k] = std::cos(half);
+    s.half_sin[k] = std::sin(half);
   }
   return s;
 }

@@ -63,7 +63,8 @@ TEST(Sampling, SizesOfAUnitSquare) {
   both.two_sided = true;
   auto s3 = Sample(p, both);
   EXPECT_EQ(s3->size(), s2->size());
-  EXPECT_EQ(s3->qw, s2->qw);
+  EXPECT_EQ(s3->fw, s2->fw);
+  EXPECT_EQ(s3->fz, s2->fz);
   std::size_t back = 0;
   for (auto k : s3->kind) back += k == ContactKind::kBackFace;
   EXPECT_EQ(back, 40u * 40u);

@@ -46,9 +46,9 @@ Result<PoseCandidates> BuildPoseCandidates(const fusion::FusedScene& f, std::spa
     out.d.insert(out.d.end(), fld->d.begin(), fld->d.end());
     for (std::size_t j = 0; j < s.size(); ++j) {
       const std::size_t c = s.contact_of(j);
-      const float sg = s.qw[j] < 0 ? -1.f : 1.f;
-      out.points.insert(out.points.end(), {s.cx[c] * ps, s.cy[c] * ps, s.cz[c] * ps, sg * s.qw[j] * qs,
-                                           sg * s.qx[j] * qs, sg * s.qy[j] * qs, sg * s.qz[j] * qs});
+      const auto q = s.Quaternion(j);  // w ≥ 0 already
+      out.points.insert(out.points.end(), {s.cx[c] * ps, s.cy[c] * ps, s.cz[c] * ps, q[0] * qs, q[1] * qs,
+                                           q[2] * qs, q[3] * qs});
     }
     std::vector<char> mark(s.size(), 0);
     for (const auto& o : log) {
@@ -56,8 +56,9 @@ Result<PoseCandidates> BuildPoseCandidates(const fusion::FusedScene& f, std::spa
         continue;
       for (std::size_t j = 0; j < s.size(); ++j) {
         const std::size_t c = s.contact_of(j);
-        const float t[3] = {s.cx[c], s.cy[c], s.cz[c]}, q[4] = {s.qw[j], s.qx[j], s.qy[j], s.qz[j]};
-        if (!mark[j] && belief::Kernel(kernel, t, q, o.pose.t.data(), o.pose.q.data()) > 0.999f) mark[j] = 1;
+        const float t[3] = {s.cx[c], s.cy[c], s.cz[c]};
+        const auto q = s.Quaternion(j);
+        if (!mark[j] && belief::Kernel(kernel, t, q.data(), o.pose.t.data(), o.pose.q.data()) > 0.999f) mark[j] = 1;
       }
     }
     for (std::size_t j = 0; j < s.size(); ++j) out.validated += mark[j] ? 1 : 0;

@@ -47,4 +47,24 @@ void Chord(const std::vector<Vec2>& p, const Vec2& q, const Vec2& dir, double* p
 void ChordSoA(const float* x, const float* y, int n, float qx, float qy, float dx, float dy,
               float* plus, float* minus);
 
+// ChordSoA for many points along one fixed direction d: the edges are
+// bucketed by their span across d (w = p × d), so a query tests only the
+// few edges its line can meet. The same bits as ChordSoA for every q: the
+// bucket holds every edge the line can hit, and min() does not depend on
+// the order. Build O(n + entries), about 10n entries; immutable after.
+class ChordIndex {
+ public:
+  ChordIndex(const float* x, const float* y, int n, float dx, float dy);
+  void Chord(float qx, float qy, float* plus, float* minus) const;
+
+ private:
+  double W(float px, float py) const { return double(px) * dy_ - double(py) * dx_; }
+  int Bucket(double w) const;
+  float dx_, dy_;
+  double lo_ = 0, inv_width_ = 0;
+  int buckets_ = 1;
+  std::vector<int> start_;                  // (buckets + 1): entries of bucket k
+  std::vector<float> x0_, y0_, x1_, y1_;    // the entries' edges
+};
+
 }  // namespace afford::geometry::polygon

@@ -4,7 +4,8 @@
 // resolved to numbers, every node in evaluation order, shared leaves
 // deduplicated. Evaluate() runs it over one primitive's sampling:
 //   1. primitive-level nodes (P0) once, as constant masses;
-//   2. grasp-volume extents for all poses (sampling::ComputeExtents);
+//   2. grasp-volume extents for all poses (sampling::ComputeExtents), or per
+//      block in scratch memory when fields are not kept;
 //   3. pose-level nodes (A0–A2) in blocks of kBlock poses: each node once per
 //      block (memoised), one loop per node, no allocation inside;
 //   4. pair-level nodes (P1, A3–A6) over candidate pose pairs of the same
@@ -127,7 +128,7 @@ struct PrimitiveEvaluation {
   std::vector<std::vector<BestPose>> best_poses;  // (nodes): pose-level
   std::vector<std::vector<BestPair>> best_pairs;  // (nodes): pair-level
   std::vector<bool> evaluated;                  // (nodes): false if skipped by `only`
-  sampling::ExtentFields extents;               // (N) grasp-volume extents
+  sampling::ExtentFields extents;               // (N) grasp-volume extents (keep_fields; else empty)
   std::size_t pair_candidate_poses = 0;
   std::size_t pairs_evaluated = 0;
   double pair_step_used = 0;                    // contact spacing the pair stage used (m)

@@ -18,11 +18,13 @@
 // boundary tangent; cylinders: the axis; spheres: a fixed perpendicular.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
 #include "afford/core/result.h"
+#include "afford/geometry/polygon.h"
 #include "afford/geometry/primitive.h"
 
 namespace afford::sampling {
@@ -60,15 +62,22 @@ struct Sampling {
   // Cylinders: axial coordinate of the contact relative to Cylinder::point.
   std::vector<float> axial;
 
-  // Per pose (N): orientation R_WE as a unit quaternion (w, x, y, z). The
-  // position of pose i is the contact point of contact i / R.
-  std::vector<float> qw, qx, qy, qz;
+  // Per contact (C): the contact frame [x0 y0 z] as a unit quaternion
+  // (w, x, y, z), in double so that pose orientations round once.
+  std::vector<double> fw, fx, fy, fz;
+  // Per rotation (R): cos and sin of θ_k / 2 = πk / R.
+  std::vector<double> half_cos, half_sin;
 
   std::size_t contacts() const { return cx.size(); }
   std::size_t size() const { return cx.size() * static_cast<std::size_t>(rotations); }
   std::size_t contact_of(std::size_t pose) const { return pose / static_cast<std::size_t>(rotations); }
   int rotation_of(std::size_t pose) const { return static_cast<int>(pose % static_cast<std::size_t>(rotations)); }
 
+  // Orientation R_WE of pose i as a unit quaternion (w, x, y, z) with w ≥ 0:
+  // the contact frame turned by θ_k about its z, q = q_frame ⊗ qz(θ_k).
+  // Computed on demand (a dozen flops), so a sampling holds no (N) arrays;
+  // the position of pose i is the contact point of contact i / R.
+  std::array<float, 4> Quaternion(std::size_t i) const;
   // X_WE of pose i (for output and tests; not for hot loops).
   Eigen::Isometry3d Pose(std::size_t i) const;
   Eigen::Vector3d Position(std::size_t i) const;
@@ -90,9 +99,36 @@ struct ExtentFields {
 };
 void ComputeExtents(const geometry::Primitive& p, const Sampling& s, double beta_F,
                     ExtentFields* out);
-// Same, for the contacts [c_begin, c_end) only, writing poses
-// [c_begin·R, c_end·R) of pre-sized outputs.
-void ComputeExtentsRange(const geometry::Primitive& p, const Sampling& s, double beta_F,
-                         std::size_t c_begin, std::size_t c_end, ExtentFields* out);
+// Caller-owned extents buffers whose element 0 is pose `first_pose`: for
+// block-sized scratch memory instead of (N) arrays (ExtentsKernel).
+struct ExtentRefs {
+  float *vxs, *vxa, *vys, *vya;
+  std::size_t first_pose = 0;
+};
+
+// The extents of one primitive's sampling, prepared once (polygon edges,
+// rotations, depth slices, a polygon::ChordIndex per face direction) and
+// then computed for any range of contacts, from any number of threads. The
+// primitive and the sampling must outlive it.
+class ExtentsKernel {
+ public:
+  ExtentsKernel(const geometry::Primitive& p, const Sampling& s, double beta_F);
+  // Poses [c_begin·R, c_end·R) into `out`.
+  void Compute(std::size_t c_begin, std::size_t c_end, const ExtentRefs& out) const;
+
+ private:
+  void Plane(std::size_t c0, std::size_t c1, const ExtentRefs& out) const;
+  void Cylinder(std::size_t c0, std::size_t c1, const ExtentRefs& out) const;
+  void Sphere(std::size_t c0, std::size_t c1, const ExtentRefs& out) const;
+  const geometry::Primitive* p_;
+  const Sampling* s_;
+  int rotations_;
+  std::vector<float> cos_, sin_;  // of θ_k = 2πk/R
+  float h_ = 0;                   // planes: half thickness; cylinders, spheres: half chord
+  std::vector<double> slices_;    // depth slices w (geometry::internal::DepthSlices)
+  std::vector<float> px_, py_;    // planes: the closed polygon
+  int face_dirs_ = 0;             // chord indexes per face side
+  std::vector<geometry::polygon::ChordIndex> chords_;  // (2 sides × face_dirs_)
+};
 
 }  // namespace afford::sampling
