@@ -273,6 +273,37 @@ TEST(Polygon, ChordIndexGivesTheSameBitsAsChordSoA) {
   EXPECT_GT(hits, queries / 3);  // most lines do meet the polygon
 }
 
+// A row's crossings answer Contains for every point of the row, also for
+// rows through vertices and points on edges.
+TEST(Polygon, RowCrossingsAgreeWithContains) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<double> xs;
+  int inside = 0, points = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 3 + int(rng() % 60);
+    std::vector<polygon::Vec2> p;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * kPi * i / n, r = trial % 4 == 0 ? 1.0 : 0.3 + unit(rng);
+      p.push_back({std::round(8 * r * std::cos(a)) / 8, std::round(8 * r * std::sin(a)) / 8});  // on a 1/8 grid
+    }
+    for (int row = -12; row <= 12; ++row) {
+      const double y = row / 8.0 + (row % 3 == 0 ? 0.0 : 0.01 * unit(rng));  // every 3rd row through grid vertices
+      polygon::RowCrossings(p, y, &xs);
+      std::size_t right = 0;
+      for (int col = -100; col <= 100; ++col) {
+        const double x = col / 64.0;
+        while (right < xs.size() && xs[right] <= x) ++right;
+        const bool in = (xs.size() - right) % 2 == 1;
+        ASSERT_EQ(in, polygon::Contains(p, {x, y})) << "trial " << trial << " at " << x << ", " << y;
+        inside += in;
+        ++points;
+      }
+    }
+  }
+  EXPECT_GT(inside, points / 10);
+}
+
 TEST(Properties, SolidDistanceIsZeroInsideAndEuclideanOutside) {
   auto bar = MakePrimitive(1, Cylinder{{0, 0, 1}, {1, 0, 0}, 0.02, 1.0});
   auto ball = MakePrimitive(2, Sphere{{0, 0, 0}, 0.1});

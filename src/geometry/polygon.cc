@@ -58,18 +58,30 @@ Rectangle MinAreaRectangle(const std::vector<Vec2>& p) {
   return best;
 }
 
+namespace {
+// Where edge a–b meets the line at height y (the edge straddles it).
+inline double CrossingX(const Vec2& a, const Vec2& b, double y) {
+  return (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x();
+}
+}  // namespace
+
 bool Contains(const std::vector<Vec2>& p, const Vec2& q) {
   bool in = false;
   const std::size_t n = p.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
     const Vec2& a = p[i];
     const Vec2& b = p[j];
-    if ((a.y() > q.y()) != (b.y() > q.y())) {
-      const double x = (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x();
-      if (q.x() < x) in = !in;
-    }
+    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < CrossingX(a, b, q.y())) in = !in;
   }
   return in;
+}
+
+void RowCrossings(const std::vector<Vec2>& p, double y, std::vector<double>* xs) {
+  xs->clear();
+  const std::size_t n = p.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+    if ((p[i].y() > y) != (p[j].y() > y)) xs->push_back(CrossingX(p[i], p[j], y));
+  std::sort(xs->begin(), xs->end());
 }
 
 void Chord(const std::vector<Vec2>& p, const Vec2& q, const Vec2& dir, double* plus, double* minus) {

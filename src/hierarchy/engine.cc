@@ -539,11 +539,25 @@ void BlockStats(const float* b, const float* d, std::size_t n, std::uint32_t fir
     above += ek > 0.5f ? 1 : 0;
   }
   if (top->k) {
-    for (std::size_t k = 0; k < n; ++k) {
-      if (top->n == top->k && e[k] < top->v[top->n - 1].e) continue;
-      const std::uint32_t i = index_i ? index_i[k] : first_index + std::uint32_t(k);
-      const std::uint32_t j = index_j ? index_j[k] : 0;
-      top->Offer({e[k], i, j, b[k], d[k]});
+    // Poses come in increasing index (no index_i), so a pose tying with the
+    // k-th best loses the tie-break (lower index first) and is skipped too.
+    // Runs of 64 whose maximum cannot enter a full list are skipped whole.
+    const bool increasing = index_i == nullptr;
+    auto out = [&](float v) {
+      return top->n == top->k && (v < top->v[top->n - 1].e || (increasing && v == top->v[top->n - 1].e));
+    };
+    for (std::size_t k0 = 0; k0 < n; k0 += 64) {
+      const std::size_t k1 = std::min(n, k0 + 64);
+      float run = -1.f;
+#pragma omp simd reduction(max : run)
+      for (std::size_t k = k0; k < k1; ++k) run = std::max(run, e[k]);
+      if (out(run)) continue;
+      for (std::size_t k = k0; k < k1; ++k) {
+        if (out(e[k])) continue;
+        const std::uint32_t i = index_i ? index_i[k] : first_index + std::uint32_t(k);
+        const std::uint32_t j = index_j ? index_j[k] : 0;
+        top->Offer({e[k], i, j, b[k], d[k]});
+      }
     }
   }
   acc->max = acc->count ? std::max(acc->max, mx) : mx;

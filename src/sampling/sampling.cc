@@ -40,10 +40,10 @@ Status Options::Validate() const {
 }
 
 std::array<float, 4> Sampling::Quaternion(std::size_t i) const {
-  const std::size_t c = contact_of(i);
+  const std::size_t f = frame[contact_of(i)];
   const int k = rotation_of(i);
   // q_frame ⊗ (cos, 0, 0, sin): the product with qz's zero terms dropped.
-  const double w0 = fw[c], x0 = fx[c], y0 = fy[c], z0 = fz[c];
+  const double w0 = fw[f], x0 = fx[f], y0 = fy[f], z0 = fz[f];
   const double ch = half_cos[std::size_t(k)], sh = half_sin[std::size_t(k)];
   double w = w0 * ch - z0 * sh, x = x0 * ch + y0 * sh, y = y0 * ch - x0 * sh, z = z0 * ch + w0 * sh;
   if (w < 0) { w = -w; x = -x; y = -y; z = -z; }
@@ -111,10 +111,14 @@ void SamplePlane(const geometry::Primitive& p, const Options& o, Sampling* s) {
     for (int side = 0; side < (pl.two_sided || o.two_sided ? 2 : 1); ++side) {
       const Vec3 z = side == 0 ? Vec3(-pl.normal) : pl.normal;
       const double lift = side == 0 ? h : -h;
+      std::vector<double> xs;
       for (int j = 0; j < nv; ++j) {
+        geometry::polygon::RowCrossings(f.polygon, sv + j * o.step, &xs);
+        std::size_t right = 0;  // crossings ≤ q.x: the rest lie to its right
         for (int i = 0; i < nu; ++i) {
           const Vec2 q(su + i * o.step, sv + j * o.step);
-          if (!geometry::polygon::Contains(f.polygon, q)) continue;
+          while (right < xs.size() && xs[right] <= q.x()) ++right;
+          if ((xs.size() - right) % 2 == 0) continue;  // outside (polygon::Contains)
           const Vec3 c = f.origin + q.x() * f.e1 + q.y() * f.e2 + lift * pl.normal;
           b.Contact(c, z, f.e1, side == 0 ? ContactKind::kFace : ContactKind::kBackFace,
                     float(q.x()), float(q.y()), -1, 0.f);
@@ -220,12 +224,12 @@ Result<Sampling> Sample(const geometry::Primitive& p, const Options& o) {
   // Contact frames [x0 y0 z] with y0 = z × x0; pose k turns it by θ_k about z
   // (x = cos θ·x0 + sin θ·y0, y = z × x): see Quaternion().
   const std::size_t C = s.contacts(), R = std::size_t(o.rotations);
-  s.fw.resize(C); s.fx.resize(C); s.fy.resize(C); s.fz.resize(C);
+  s.frame.reserve(C);
   for (std::size_t c = 0; c < C; ++c) {
-    // A plane's face contacts share one frame: computed once per run of them.
+    // A run of contacts with the same axes (a plane's faces, an edge) shares one frame.
     if (c > 0 && s.zx[c] == s.zx[c - 1] && s.zy[c] == s.zy[c - 1] && s.zz[c] == s.zz[c - 1] &&
         s.rx[c] == s.rx[c - 1] && s.ry[c] == s.ry[c - 1] && s.rz[c] == s.rz[c - 1]) {
-      s.fw[c] = s.fw[c - 1]; s.fx[c] = s.fx[c - 1]; s.fy[c] = s.fy[c - 1]; s.fz[c] = s.fz[c - 1];
+      s.frame.push_back(s.frame.back());
       continue;
     }
     const Vec3 z(s.zx[c], s.zy[c], s.zz[c]);
@@ -235,7 +239,8 @@ Result<Sampling> Sample(const geometry::Primitive& p, const Options& o) {
     M.col(1) = z.cross(x0);
     M.col(2) = z;
     const Eigen::Quaterniond q0 = Eigen::Quaterniond(M).normalized();
-    s.fw[c] = q0.w(); s.fx[c] = q0.x(); s.fy[c] = q0.y(); s.fz[c] = q0.z();
+    s.frame.push_back(std::uint32_t(s.fw.size()));
+    s.fw.push_back(q0.w()); s.fx.push_back(q0.x()); s.fy.push_back(q0.y()); s.fz.push_back(q0.z());
   }
   s.half_cos.resize(R); s.half_sin.resize(R);
   for (std::size_t k = 0; k < R; ++k) {

@@ -63,8 +63,10 @@ TEST(Sampling, SizesOfAUnitSquare) {
   both.two_sided = true;
   auto s3 = Sample(p, both);
   EXPECT_EQ(s3->size(), s2->size());
+  EXPECT_EQ(s3->frame, s2->frame);
   EXPECT_EQ(s3->fw, s2->fw);
   EXPECT_EQ(s3->fz, s2->fz);
+  EXPECT_EQ(s3->fw.size(), 6u);  // frames: the front faces, the back faces, each of the 4 sides
   std::size_t back = 0;
   for (auto k : s3->kind) back += k == ContactKind::kBackFace;
   EXPECT_EQ(back, 40u * 40u);

@@ -36,6 +36,10 @@ Rectangle MinAreaRectangle(const std::vector<Vec2>& p);
 
 // Even-odd point-in-polygon test.
 bool Contains(const std::vector<Vec2>& p, const Vec2& q);
+// Contains for a whole row: the x of every edge crossing of the line at
+// height y, sorted; Contains(p, (x, y)) holds exactly when an odd number of
+// them are > x (the same arithmetic, so the same answer bit for bit).
+void RowCrossings(const std::vector<Vec2>& p, double y, std::vector<double>* xs);
 
 // Distances from q (inside) to the boundary along +dir and −dir (dir need not
 // be unit; results are in units of |dir|⁻¹·length, i.e. parameters s with

@@ -62,8 +62,10 @@ struct Sampling {
   // Cylinders: axial coordinate of the contact relative to Cylinder::point.
   std::vector<float> axial;
 
-  // Per contact (C): the contact frame [x0 y0 z] as a unit quaternion
-  // (w, x, y, z), in double so that pose orientations round once.
+  // Per contact (C): its frame [x0 y0 z], an index into the frame table.
+  std::vector<std::uint32_t> frame;
+  // Frame table (F ≤ C; a plane's face contacts share one frame): unit
+  // quaternions (w, x, y, z), in double so that pose orientations round once.
   std::vector<double> fw, fx, fy, fz;
   // Per rotation (R): cos and sin of θ_k / 2 = πk / R.
   std::vector<double> half_cos, half_sin;
