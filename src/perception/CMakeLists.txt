@@ -10,6 +10,10 @@ set(AFFORD_PCL_COMPONENTS common io filters features search kdtree octree
     sample_consensus segmentation registration surface)
 set(AFFORD_PCL_COMPONENTS "${AFFORD_PCL_COMPONENTS}" PARENT_SCOPE)  # for affordConfig.cmake
 find_package(PCL 1.10 REQUIRED COMPONENTS ${AFFORD_PCL_COMPONENTS})
+# nanoflann (headers only) for the k-NN graph of unorganized clouds
+# (DECISIONS 39); private, so no installed consumer needs it.
+find_package(nanoflann 1.4 REQUIRED)
+get_target_property(AFFORD_NANOFLANN_INCLUDE nanoflann::nanoflann INTERFACE_INCLUDE_DIRECTORIES)
 
 afford_add_library(perception
   SOURCES
@@ -30,7 +34,7 @@ afford_add_library(perception
   DEPS afford::geometry afford::core Eigen3::Eigen nlohmann_json::nlohmann_json
        OpenMP::OpenMP_CXX)
 # PCL stays private: no PCL type appears in afford/perception/*.h.
-target_include_directories(afford_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(afford_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${AFFORD_NANOFLANN_INCLUDE})
 target_compile_definitions(afford_perception PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(afford_perception PRIVATE ${PCL_LIBRARIES})
 # Eigen's alignment and allocator are capped project-wide (top-level

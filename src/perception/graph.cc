@@ -3,7 +3,7 @@
 // segments across convex boundaries (the organized path's criteria, on a graph).
 #include "graph.h"
 
-#include <flann/flann.hpp>
+#include <nanoflann.hpp>
 #include <omp.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -17,30 +17,40 @@
 
 namespace afford::perception::internal {
 
+namespace {
+// The processed points as a nanoflann dataset.
+struct PointsAdaptor {
+  const std::vector<Eigen::Vector3f>& points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][static_cast<int>(dim)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const { return false; }
+};
+}  // namespace
+
 std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int threads) {
   const int M = static_cast<int>(points.size());
   std::vector<int> nb(static_cast<std::size_t>(M) * k, -1);
   if (M < 2) return nb;
-  // FLANN's single k-d tree with PCL's KdTreeFLANN settings (leaf size 15,
-  // exact, sorted), queried in one batch: the same neighbours as per-point
-  // nearestKSearch calls, without their per-call allocations.
-  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
-  flann::Matrix<float> data(const_cast<float*>(points.data()->data()), std::size_t(M), 3);
-  flann::Index<flann::L2_Simple<float>> index(data, flann::KDTreeSingleIndexParams(15));
-  index.buildIndex();
-  const int kq = std::min(k + 1, M);
-  std::vector<int> idx(std::size_t(M) * kq);
-  std::vector<float> d2(std::size_t(M) * kq);
-  flann::Matrix<int> indices(idx.data(), std::size_t(M), std::size_t(kq));
-  flann::Matrix<float> dists(d2.data(), std::size_t(M), std::size_t(kq));
-  flann::SearchParams params(-1, 0.0f, true);
-  params.cores = threads;
-  index.knnSearch(data, indices, dists, std::size_t(kq), params);
-  for (int i = 0; i < M; ++i) {
-    const int* row = idx.data() + std::size_t(i) * kq;
-    int m = 0;
-    for (int j = 0; j < kq && m < k; ++j)
-      if (row[j] != i && row[j] >= 0) nb[static_cast<std::size_t>(i) * k + m++] = row[j];
+  // nanoflann's k-d tree (exact; leaf size 10): per query no allocation.
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>, PointsAdaptor, 3,
+                                                   std::uint32_t>;
+  const PointsAdaptor data{points};
+  const Tree tree(3, data, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  const std::size_t kq = static_cast<std::size_t>(std::min(k + 1, M));
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::uint32_t> idx(kq);
+    std::vector<float> d2(kq);
+#pragma omp for schedule(static)
+    for (int i = 0; i < M; ++i) {
+      nanoflann::KNNResultSet<float, std::uint32_t> found(kq);
+      found.init(idx.data(), d2.data());
+      tree.findNeighbors(found, points[static_cast<std::size_t>(i)].data(), nanoflann::SearchParams());
+      int m = 0;
+      for (std::size_t j = 0; j < found.size() && m < k; ++j)
+        if (int(idx[j]) != i) nb[static_cast<std::size_t>(i) * k + m++] = int(idx[j]);
+    }
   }
   return nb;
 }

@@ -27,8 +27,9 @@ struct UnionFind {
   }
 };
 
-// The k nearest other points of every point (PCL's FLANN k-d tree), nearest
-// first: (M·k) processed indices, −1 where fewer than k exist.
+// The k nearest other points of every point (nanoflann's exact k-d tree,
+// DECISIONS 39), nearest first: (M·k) processed indices, −1 where fewer than
+// k exist.
 std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int threads);
 
 // The same on a grid frame, searched in the image instead of a k-d tree: the

@@ -329,8 +329,42 @@ TEST(PipelineTest, ConcaveHullOfAwkwardPointSetsIsAlwaysASimpleRing) {
   EXPECT_GT(concave, 20);  // the test reaches the traced rings
 }
 
+// The k-d tree's k-NN graph is the exact one: against brute force on a
+// cloud whose density varies 100-fold (a dense patch, a sparse plane, far
+// outliers, duplicated points), every point has the true k nearest, nearest
+// first, but where the k-th and the next are within rounding of each other.
+TEST(PipelineTest, KnnGraphIsTheExactKnnGraph) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 1500; ++i) pts.push_back({0.1f * u(rng), 0.1f * u(rng), 0.002f * u(rng)});  // dense patch
+  for (int i = 0; i < 1500; ++i) pts.push_back({4 * u(rng) - 2, 4 * u(rng) - 2, 1 + 0.01f * u(rng)});  // sparse plane
+  for (int i = 0; i < 20; ++i) pts.push_back({50 * u(rng), -50 * u(rng), 30 * u(rng)});  // outliers
+  for (int i = 0; i < 100; i += 10) pts.push_back(pts[std::size_t(i)]);  // duplicates
+  const int k = 15;
+  const auto nb = internal::KnnGraph(pts, k, 2);
+  EXPECT_EQ(nb, internal::KnnGraph(pts, k, 1));
+  std::size_t exact = 0, near_ties = 0;
+  for (std::size_t a = 0; a < pts.size(); ++a) {
+    std::vector<std::pair<double, int>> all;
+    for (std::size_t b = 0; b < pts.size(); ++b)
+      if (b != a) all.push_back({(pts[b].cast<double>() - pts[a].cast<double>()).squaredNorm(), int(b)});
+    std::sort(all.begin(), all.end());
+    if (all[k].first - all[k - 1].first <= 1e-6 * all[k].first) { ++near_ties; continue; }
+    std::vector<int> want, got(nb.begin() + std::ptrdiff_t(a) * k, nb.begin() + std::ptrdiff_t(a + 1) * k);
+    for (int j = 0; j < k; ++j) want.push_back(all[std::size_t(j)].second);
+    for (int j = 1; j < k; ++j)
+      EXPECT_LE((pts[std::size_t(got[j - 1])] - pts[a]).squaredNorm(), (pts[std::size_t(got[j])] - pts[a]).squaredNorm());
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    exact += want == got;
+  }
+  EXPECT_EQ(exact + near_ties, pts.size());
+  EXPECT_LT(near_ties, pts.size() / 100);
+}
+
 // The k-NN graph of a grid frame from its image window: nearest first, and
-// on a Kinect-like frame the same neighbour sets as PCL's k-d tree for
+// on a Kinect-like frame the same neighbour sets as the k-d tree for
 // nearly every point (they differ where the 15 nearest are not all within
 // 3 cells: at depth steps and grazing angles; measured 24,138 of 24,933
 // points, 96.8 %); the same for any thread count.
