@@ -5,6 +5,7 @@
 
 #include <nanoflann.hpp>
 #include <omp.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -16,6 +17,30 @@
 #include "organized.h"
 
 namespace afford::perception::internal {
+
+std::vector<int> KnnGraphPcl(const std::vector<Eigen::Vector3f>& points, int k, int threads) {
+  const int M = static_cast<int>(points.size());
+  std::vector<int> nb(static_cast<std::size_t>(M) * k, -1);
+  if (M < 2) return nb;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+  pc->resize(points.size());
+  for (int i = 0; i < M; ++i) (*pc)[i].getVector3fMap() = points[i];
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(pc);
+#pragma omp parallel num_threads(threads)
+  {
+    pcl::Indices idx;
+    std::vector<float> d2;
+#pragma omp for schedule(static)
+    for (int i = 0; i < M; ++i) {
+      const int found = tree.nearestKSearch((*pc)[i], k + 1, idx, d2);
+      int m = 0;
+      for (int j = 0; j < found && m < k; ++j)
+        if (idx[j] != i) nb[static_cast<std::size_t>(i) * k + m++] = idx[j];
+    }
+  }
+  return nb;
+}
 
 namespace {
 // The processed points as a nanoflann dataset.

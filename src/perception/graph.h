@@ -31,6 +31,9 @@ struct UnionFind {
 // DECISIONS 39), nearest first: (M·k) processed indices, −1 where fewer than
 // k exist.
 std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int threads);
+// The same from PCL's KdTreeFLANN, one nearestKSearch per point (the PCL
+// reference, KnnSearch::kPcl).
+std::vector<int> KnnGraphPcl(const std::vector<Eigen::Vector3f>& points, int k, int threads);
 
 // The same on a grid frame, searched in the image instead of a k-d tree: the
 // k nearest (3-D) of the points in a square window of grid cells around each

@@ -18,6 +18,14 @@ std::string_view ToString(NormalMethod m) {
   return "?";
 }
 
+std::string_view ToString(KnnSearch m) { return m == KnnSearch::kPcl ? "pcl" : "nanoflann"; }
+
+Result<KnnSearch> KnnSearchFromString(std::string_view s) {
+  if (s == "nanoflann") return KnnSearch::kNanoflann;
+  if (s == "pcl") return KnnSearch::kPcl;
+  return Fail("knn_search '", s, "': expected nanoflann or pcl");
+}
+
 Result<NormalMethod> NormalMethodFromString(std::string_view s) {
   if (s == "auto") return NormalMethod::kAuto;
   if (s == "integral") return NormalMethod::kIntegralImage;
@@ -173,6 +181,7 @@ PipelineOptions ThesisOptions() {
   o.primitives.min_inliers = 10;
   o.primitives.tau_min = 10;
   o.primitives.boundary = Boundary::kAlphaShape;  // PCL's ConcaveHull: the PCL reference
+  o.preprocess.knn_search = KnnSearch::kPcl;       // PCL's KdTreeFLANN: the same
   o.open_extents = false;  // the thesis decides Movable/Fixed from the visible box
   o.threads = 1;
   return o;

@@ -329,7 +329,7 @@ TEST(PipelineTest, ConcaveHullOfAwkwardPointSetsIsAlwaysASimpleRing) {
   EXPECT_GT(concave, 20);  // the test reaches the traced rings
 }
 
-// The k-d tree's k-NN graph is the exact one: against brute force on a
+// The k-d tree's k-NN graph is the exact one, as PCL's is: against brute force on a
 // cloud whose density varies 100-fold (a dense patch, a sparse plane, far
 // outliers, duplicated points), every point has the true k nearest, nearest
 // first, but where the k-th and the next are within rounding of each other.
@@ -344,6 +344,7 @@ TEST(PipelineTest, KnnGraphIsTheExactKnnGraph) {
   const int k = 15;
   const auto nb = internal::KnnGraph(pts, k, 2);
   EXPECT_EQ(nb, internal::KnnGraph(pts, k, 1));
+  const auto pcl_nb = internal::KnnGraphPcl(pts, k, 2);  // PCL's KdTreeFLANN
   std::size_t exact = 0, near_ties = 0;
   for (std::size_t a = 0; a < pts.size(); ++a) {
     std::vector<std::pair<double, int>> all;
@@ -355,9 +356,12 @@ TEST(PipelineTest, KnnGraphIsTheExactKnnGraph) {
     for (int j = 0; j < k; ++j) want.push_back(all[std::size_t(j)].second);
     for (int j = 1; j < k; ++j)
       EXPECT_LE((pts[std::size_t(got[j - 1])] - pts[a]).squaredNorm(), (pts[std::size_t(got[j])] - pts[a]).squaredNorm());
+    std::vector<int> pcl_got(pcl_nb.begin() + std::ptrdiff_t(a) * k, pcl_nb.begin() + std::ptrdiff_t(a + 1) * k);
     std::sort(want.begin(), want.end());
     std::sort(got.begin(), got.end());
+    std::sort(pcl_got.begin(), pcl_got.end());
     exact += want == got;
+    EXPECT_EQ(pcl_got, want) << "point " << a;
   }
   EXPECT_EQ(exact + near_ties, pts.size());
   EXPECT_LT(near_ties, pts.size() / 100);
@@ -500,6 +504,13 @@ TEST(PresetTest, ShippedPresetsParseAndUnknownKeysFail) {
   EXPECT_TRUE(LoadPresetByName("default").ok());
   EXPECT_TRUE(LoadPresetByName("thesis").ok());
   EXPECT_FALSE(LoadPresetByName("nonexistent").ok());
+  // The PCL reference keeps PCL's k-d tree; the default uses nanoflann.
+  EXPECT_EQ(LoadPresetByName("thesis")->preprocess.knn_search, KnnSearch::kPcl);
+  EXPECT_EQ(ThesisOptions().preprocess.knn_search, KnnSearch::kPcl);
+  EXPECT_EQ(LoadPresetByName("default")->preprocess.knn_search, KnnSearch::kNanoflann);
+  const auto bad = ParsePreset(R"({"schema": "afford.preset/1", "preprocess": {"knn_search": "flann"}})", "x");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("expected nanoflann or pcl"), std::string::npos) << bad.message();
 }
 
 TEST(RegistrationTest, MergesPosedCloudsAndRefinesWithIcp) {

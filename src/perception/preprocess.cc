@@ -25,7 +25,9 @@ void KnnNormals(const PreprocessOptions& o, Frame* f) {
   const int k = o.knn - 1;
   const int threads = internal::Threads(o.threads);
   f->neighbor_k = k;
-  f->neighbors = f->on_grid() ? internal::GridKnnGraph(*f, k, threads) : internal::KnnGraph(f->points, k, threads);
+  f->neighbors = f->on_grid()                       ? internal::GridKnnGraph(*f, k, threads)
+                 : o.knn_search == KnnSearch::kPcl ? internal::KnnGraphPcl(f->points, k, threads)
+                                                   : internal::KnnGraph(f->points, k, threads);
   pcl::PointCloud<pcl::PointXYZ> pc;
   pc.resize(f->points.size());
   for (std::size_t i = 0; i < f->points.size(); ++i) pc[i].getVector3fMap() = f->points[i];

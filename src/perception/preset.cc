@@ -106,6 +106,7 @@ Result<PipelineOptions> ParsePreset(std::string_view text, std::string_view sour
         r.Enum("normals", &p.normals, NormalMethodFromString);
         r.Int("normal_window", &p.normal_window);
         r.Int("knn", &p.knn);
+        r.Enum("knn_search", &p.knn_search, KnnSearchFromString);
         r.Num("max_depth_change", &p.max_depth_change);
         r.Num("noise_factor", &p.noise_factor);
         r.Num("min_tolerance", &p.min_tolerance);
@@ -220,7 +221,8 @@ std::string PresetToJson(const PipelineOptions& o) {
   const auto& p = o.preprocess;
   j["preprocess"] = {{"voxel_leaf", p.voxel_leaf}, {"unorganized_leaf", p.unorganized_leaf}, {"grid_step", p.grid_step},
                      {"normals", std::string(ToString(p.normals))}, {"normal_window", p.normal_window},
-                     {"knn", p.knn}, {"max_depth_change", p.max_depth_change},
+                     {"knn", p.knn}, {"knn_search", std::string(ToString(p.knn_search))},
+                     {"max_depth_change", p.max_depth_change},
                      {"noise_factor", p.noise_factor}, {"min_tolerance", p.min_tolerance}};
   if (p.crop) {
     const auto& lo = p.crop->min();

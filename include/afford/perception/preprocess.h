@@ -47,6 +47,14 @@ enum class NormalMethod { kAuto, kIntegralImage, kKnn };
 std::string_view ToString(NormalMethod m);
 Result<NormalMethod> NormalMethodFromString(std::string_view s);
 
+// The k-d tree of k-NN normals on clouds without an image grid: nanoflann
+// (batch, the default) or PCL's KdTreeFLANN queried point by point as PCL's
+// NormalEstimation does (the PCL reference of the thesis preset). Both are
+// exact: the same neighbours (DECISIONS 39).
+enum class KnnSearch { kNanoflann, kPcl };
+std::string_view ToString(KnnSearch m);  // "nanoflann", "pcl"
+Result<KnnSearch> KnnSearchFromString(std::string_view s);
+
 struct PreprocessOptions {
   // Crop box in W (metres); points outside are dropped. Unset: no crop.
   std::optional<Eigen::AlignedBox3f> crop;
@@ -65,6 +73,7 @@ struct PreprocessOptions {
   NormalMethod normals = NormalMethod::kAuto;
   int normal_window = 3;        // integral-image half window, in grid cells (≥ 1)
   int knn = 16;                 // k-NN normals: neighbours (≥ 3)
+  KnnSearch knn_search = KnnSearch::kNanoflann;
   double max_depth_change = 0.02;  // integral images: relative depth jump that ends a window
   // Frame::max_tolerance = max(min_tolerance, noise_factor · Frame::noise):
   // tolerances tuned on Kinect frames (1 cm at 1 m = 15 × the 0.65–0.72 mm
