@@ -162,13 +162,6 @@ RigidPose SquareToMount(const RigidPose& X, const geometry::Cylinder& c,
   return Y;
 }
 
-Eigen::Isometry3d Isometry(const RigidPose& X) {
-  Eigen::Isometry3d Y = Eigen::Isometry3d::Identity();
-  Y.linear() = X.R;
-  Y.translation() = X.t;
-  return Y;
-}
-
 // Observed points in the palm's approach path to pose X (0 without points).
 int ApproachObstacles(const fusion::FusedScene& f, std::size_t pi, const Eigen::Isometry3d& X,
                       const ProposalOptions& po) {
@@ -234,8 +227,8 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
       }
       if (static_cast<int>(g.proposals.size()) >= top_k) continue;  // counted, not kept
       // Last and only until top_k are found: a point query per candidate.
-      if (ApproachObstacles(f, pi, Isometry(pr.X[0]), po) >= po.min_points ||
-          (c.pair && ApproachObstacles(f, pi, Isometry(pr.X[1]), po) >= po.min_points)) {
+      if (ApproachObstacles(f, pi, pr.X[0].ToIsometry(), po) >= po.min_points ||
+          (c.pair && ApproachObstacles(f, pi, pr.X[1].ToIsometry(), po) >= po.min_points)) {
         fl.Remove(4, "observed points in the hand's approach path (it would collide on the way in)");
         continue;
       }
@@ -257,7 +250,7 @@ ProposalGroup ProposeOne(const fusion::FusedScene& f, std::span<const fusion::Ob
 
 bool ApproachBlocked(const fusion::FusedScene& f, std::size_t pi, const Proposal& p, const ProposalOptions& o) {
   for (const RigidPose& X : p.X)
-    if (ApproachObstacles(f, pi, Isometry(X), o) >= o.min_points) return true;
+    if (ApproachObstacles(f, pi, X.ToIsometry(), o) >= o.min_points) return true;
   return false;
 }
 

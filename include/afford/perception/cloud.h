@@ -38,6 +38,12 @@ struct RigidPose {
   RigidPose inverse() const { return {R.transpose(), -(R.transpose() * t)}; }
   bool IsIdentity() const { return R.isIdentity(0) && t.isZero(0); }
   static RigidPose FromIsometry(const Eigen::Isometry3d& X) { return {X.rotation(), X.translation()}; }
+  Eigen::Isometry3d ToIsometry() const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = R;
+    X.translation() = t;
+    return X;
+  }
 };
 
 // |x|, |y|, |z| above this (metres, in W) make a point invalid on load.
