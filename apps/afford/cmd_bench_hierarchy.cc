@@ -82,7 +82,7 @@ int BenchHierarchy(int argc, char** argv) {
     }
     std::fprintf(stderr, "\r%60s\r", "");
     for (std::size_t i = 0; i < prims.size(); ++i) {
-      bytes += ss[i].size() * 16 + ss[i].contacts() * 60 + res[i].extents.vxs.size() * 16;
+      bytes += ss[i].MemoryBytes() + res[i].extents.vxs.size() * 16;
       for (const auto& f : res[i].fields) bytes += f.size() * 8;
     }
     const double med = Median(times);

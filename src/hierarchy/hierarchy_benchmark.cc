@@ -33,9 +33,7 @@ Scene MakeStaircase(std::size_t n) {
 }
 
 std::size_t BytesPerSample(const hierarchy::PrimitiveEvaluation& r, const sampling::Sampling& s) {
-  std::size_t bytes = s.size() * 4 * sizeof(float);          // quaternions
-  bytes += s.contacts() * (9 * sizeof(float) + 4 * sizeof(float) + 8);  // contact data
-  bytes += 4 * r.extents.vxs.size() * sizeof(float);
+  std::size_t bytes = s.MemoryBytes() + 4 * r.extents.vxs.size() * sizeof(float);
   for (const auto& f : r.fields) bytes += 2 * f.size() * sizeof(float);
   return s.size() ? bytes / s.size() : 0;
 }

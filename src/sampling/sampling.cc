@@ -50,6 +50,14 @@ std::array<float, 4> Sampling::Quaternion(std::size_t i) const {
   return {float(w), float(x), float(y), float(z)};
 }
 
+std::size_t Sampling::MemoryBytes() const {
+  std::size_t bytes = kind.size() * sizeof(ContactKind) + segment.size() * sizeof(std::int32_t) +
+                      frame.size() * sizeof(std::uint32_t);
+  for (const auto* a : {&cx, &cy, &cz, &zx, &zy, &zz, &rx, &ry, &rz, &u, &v, &axial}) bytes += a->size() * sizeof(float);
+  for (const auto* a : {&fw, &fx, &fy, &fz, &half_cos, &half_sin}) bytes += a->size() * sizeof(double);
+  return bytes;
+}
+
 Eigen::Isometry3d Sampling::Pose(std::size_t i) const {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   const auto q = Quaternion(i);

@@ -56,6 +56,7 @@ TEST(Sampling, SizesOfAUnitSquare) {
   EXPECT_EQ(faces, 40u * 40u);
   EXPECT_EQ(edges, 160u);
   EXPECT_EQ(s->size(), (40u * 40u + 160u) * 16u);
+  EXPECT_LT(s->MemoryBytes(), 4 * s->size());  // nothing per pose: < 4 bytes a pose, contacts included
   auto s2 = Sample(RectPlane(0.5, 0.5, 0.02, true), {});
   EXPECT_EQ(s2->size(), (2 * 40u * 40u + 160u) * 16u);  // both faces
   // Options::two_sided: every plane from both sides, the same poses as the flag.

@@ -80,6 +80,8 @@ struct Sampling {
   // Computed on demand (a dozen flops), so a sampling holds no (N) arrays;
   // the position of pose i is the contact point of contact i / R.
   std::array<float, 4> Quaternion(std::size_t i) const;
+  // Bytes held by the arrays (for memory figures in benchmarks).
+  std::size_t MemoryBytes() const;
   // X_WE of pose i (for output and tests; not for hot loops).
   Eigen::Isometry3d Pose(std::size_t i) const;
   Eigen::Vector3d Position(std::size_t i) const;
