@@ -18,6 +18,17 @@
 
 namespace afford::perception::internal {
 
+namespace {
+// Point i's row of the k-NN graph from a search result nearest first that
+// may hold i itself (duplicates at distance 0 can come before it).
+template <class Index>
+void KeepOthers(const Index* found, std::size_t n, int i, int k, int* row) {
+  int m = 0;
+  for (std::size_t j = 0; j < n && m < k; ++j)
+    if (int(found[j]) != i) row[m++] = int(found[j]);
+}
+}  // namespace
+
 std::vector<int> KnnGraphPcl(const std::vector<Eigen::Vector3f>& points, int k, int threads) {
   const int M = static_cast<int>(points.size());
   std::vector<int> nb(static_cast<std::size_t>(M) * k, -1);
@@ -34,9 +45,7 @@ std::vector<int> KnnGraphPcl(const std::vector<Eigen::Vector3f>& points, int k, 
 #pragma omp for schedule(static)
     for (int i = 0; i < M; ++i) {
       const int found = tree.nearestKSearch((*pc)[i], k + 1, idx, d2);
-      int m = 0;
-      for (int j = 0; j < found && m < k; ++j)
-        if (idx[j] != i) nb[static_cast<std::size_t>(i) * k + m++] = idx[j];
+      KeepOthers(idx.data(), std::size_t(found), i, k, nb.data() + static_cast<std::size_t>(i) * k);
     }
   }
   return nb;
@@ -72,9 +81,7 @@ std::vector<int> KnnGraph(const std::vector<Eigen::Vector3f>& points, int k, int
       nanoflann::KNNResultSet<float, std::uint32_t> found(kq);
       found.init(idx.data(), d2.data());
       tree.findNeighbors(found, points[static_cast<std::size_t>(i)].data(), nanoflann::SearchParams());
-      int m = 0;
-      for (std::size_t j = 0; j < found.size() && m < k; ++j)
-        if (int(idx[j]) != i) nb[static_cast<std::size_t>(i) * k + m++] = int(idx[j]);
+      KeepOthers(idx.data(), found.size(), i, k, nb.data() + static_cast<std::size_t>(i) * k);
     }
   }
   return nb;
