@@ -59,18 +59,20 @@ struct FreeSpaceScan {
   const geometry::Primitive& p;
   const sampling::Sampling& s;
   const PointSet& pts;
-  float hx, hy, z_lo, z_hi, radius, margin;
+  float hx, hy, y_in, z_lo, z_hi, radius, margin;
   int min_points;
   std::vector<std::uint32_t> near;
   std::vector<Eigen::Vector3f> obstacles;  // relative to the contact
+  std::vector<Eigen::Vector3f> own;        // the target's points, relative to the contact
   // Per point: 0 not classified yet, 1 the target itself, 2 an obstacle. A
   // point is near many contacts; its distance to the solid is computed once.
   std::vector<std::uint8_t> kind;
 
-  // Collects the obstacle points around contact c.
+  // Collects the obstacle and target points around contact c.
   void Gather(std::size_t c) {
     near.clear();
     obstacles.clear();
+    own.clear();
     const std::array<float, 3> q{s.cx[c], s.cy[c], s.cz[c]};
     pts.index_.Query(pts.x_, pts.y_, pts.z_, q, radius, &near);
     if (kind.empty()) kind.assign(pts.size(), 0);
@@ -79,12 +81,16 @@ struct FreeSpaceScan {
         const Eigen::Vector3d w(pts.x_[i], pts.y_[i], pts.z_[i]);
         kind[i] = geometry::SolidDistance(p, w) <= margin ? 1 : 2;
       }
-      if (kind[i] == 1) continue;
-      obstacles.emplace_back(pts.x_[i] - q[0], pts.y_[i] - q[1], pts.z_[i] - q[2]);
+      (kind[i] == 1 ? own : obstacles).emplace_back(pts.x_[i] - q[0], pts.y_[i] - q[1], pts.z_[i] - q[2]);
     }
   }
 
-  // Whether rotation k of contact c has min_points obstacles in its box.
+  // Whether rotation k of contact c has min_points points in the hand's
+  // volume: obstacles in the palm's box in front of the contact (z < 0), and
+  // obstacles or the target's own points (within `margin` of the contact's
+  // level and past it) in the two fingers (|y| ≥ y_in, the open aperture's
+  // half) — an open finger must not come down on the target either. What
+  // lies between the open fingers is what the hand closes on.
   bool Blocked(std::size_t c, int k) const {
     const Eigen::Vector3f z(s.zx[c], s.zy[c], s.zz[c]), x0(s.rx[c], s.ry[c], s.rz[c]);
     const float a = 2.0f * float(M_PI) * float(k) / float(s.rotations);
@@ -92,8 +98,14 @@ struct FreeSpaceScan {
     const Eigen::Vector3f y = z.cross(x);
     int count = 0;
     for (const Eigen::Vector3f& d : obstacles) {
-      const float ez = d.dot(z);
-      if (ez < z_lo || ez > z_hi || std::abs(d.dot(x)) > hx || std::abs(d.dot(y)) > hy) continue;
+      const float ez = d.dot(z), ey = std::abs(d.dot(y));
+      if (ez < z_lo || ez > z_hi || std::abs(d.dot(x)) > hx || ey > hy) continue;
+      if (ez >= 0 && ey < y_in) continue;
+      if (++count >= min_points) return true;
+    }
+    for (const Eigen::Vector3f& d : own) {
+      const float ez = d.dot(z), ey = std::abs(d.dot(y));
+      if (ez < -margin || ez > z_hi || std::abs(d.dot(x)) > hx || ey > hy || ey < y_in) continue;
       if (++count >= min_points) return true;
     }
     return false;
@@ -111,7 +123,7 @@ Result<FreeSpaceResult> CheckFreeSpace(const geometry::Primitive& p, const sampl
     return !hypothesis || hypothesis->b[i] > hypothesis->d[i];  // E > ½ ⇔ b > d
   };
   FreeSpaceScan scan{p, s, points,
-                     float(robot.beta_B / 2), float(robot.beta_A / 2) + o.finger_width,
+                     float(robot.beta_B / 2), float(robot.beta_A / 2) + o.finger_width, float(robot.beta_A / 2),
                      -o.palm_depth, o.finger_depth, 0, margin, o.min_points, {}, {}, {}};
   scan.radius = std::sqrt(scan.hx * scan.hx + scan.hy * scan.hy +
                           std::max(o.palm_depth, o.finger_depth) * std::max(o.palm_depth, o.finger_depth));
@@ -133,7 +145,7 @@ Result<FreeSpaceResult> CheckFreeSpace(const geometry::Primitive& p, const sampl
     if (todo == 0) continue;
     r.checked += todo;
     scan.Gather(c);
-    if (static_cast<int>(scan.obstacles.size()) < o.min_points) continue;
+    if (static_cast<int>(scan.obstacles.size() + scan.own.size()) < o.min_points) continue;
     bool any = false;
     for (std::size_t k = 0; k < R; ++k) {
       if (!hypothesised(c * R + k) || !scan.Blocked(c, static_cast<int>(k))) continue;

@@ -39,13 +39,21 @@ Corner MakeCorner(bool with_panel) {
   return c;
 }
 
-// Fraction of refuted poses among the edge poses whose contact has x ≈ x_edge.
+// The closing axis y of pose i.
+Eigen::Vector3f ClosingAxis(const sampling::Sampling& s, std::size_t i) {
+  const auto q = s.Quaternion(i);
+  return Eigen::Quaternionf(q[0], q[1], q[2], q[3]).toRotationMatrix().col(1);
+}
+
+// Fraction of refuted poses among the edge poses whose contact has x ≈ x_edge
+// and whose fingers close across the plate (y within 25° of its normal z: a
+// plate edge's prismatic grasps; turned further, a finger lies in the plate).
 double RefutedOnEdge(const sampling::Sampling& s, const FreeSpaceResult& r, float x_edge) {
   std::size_t n = 0, refuted = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const std::size_t c = s.contact_of(i);
     if (s.kind[c] != sampling::ContactKind::kEdge || std::abs(s.cx[c] - x_edge) > 1e-3f ||
-        s.cy[c] < 0.06f || s.cy[c] > 0.24f)
+        s.cy[c] < 0.06f || s.cy[c] > 0.24f || std::fabs(ClosingAxis(s, i).z()) < 0.9f)
       continue;
     ++n;
     refuted += r.observation.field_d[i] > 0;
@@ -69,17 +77,64 @@ TEST(FreeSpaceTest, RefutesTheInnerEdgeAndKeepsTheFreeEdge) {
     // The free edge x = 0 is never refuted; the edge against the panel always is.
     EXPECT_EQ(RefutedOnEdge(*s, *r, 0.0f), 0.0);
     EXPECT_EQ(RefutedOnEdge(*s, *r, 0.4f), panel ? 1.0 : 0.0) << "panel " << panel;
-    // Face poses far from the panel stay free.
+    // A face pose's fingers come down on the plate itself, panel or not (a
+    // plate this wide is no prismatic grasp: the visual belief never
+    // hypothesises one there, ApplyFreeSpace checks only hypotheses).
     for (std::size_t i = 0; i < s->size(); ++i) {
       const std::size_t k = s->contact_of(i);
-      if (s->kind[k] == sampling::ContactKind::kFace && s->cx[k] < 0.25f) {
-        ASSERT_EQ(r->observation.field_d[i], 0.0f);
+      if (s->kind[k] == sampling::ContactKind::kFace && s->cx[k] > 0.1f && s->cx[k] < 0.25f &&
+          s->cy[k] > 0.1f && s->cy[k] < 0.2f) {
+        ASSERT_EQ(r->observation.field_d[i], 1.0f);
       }
     }
-    if (!panel) {
-      EXPECT_EQ(r->blocked, 0u);
+  }
+}
+
+// A block 30 × 6 × 15 cm whose top face (z = 0.5) is the target, with its
+// four sides observed too (they are other primitives to perception). A hand
+// from above closing across the 6 cm side straddles the block: the sides lie
+// between its open fingers (WALK-MAN: 10 cm aperture), they are what it
+// grasps, not obstacles. Turned 45°, an open finger comes down on the top face
+// itself: refuted although no other surface is near.
+TEST(FreeSpaceTest, AHandStraddlesASlimBlockButNoFingerLandsOnIt) {
+  auto robot = hierarchy::LoadEmbodiment("walkman");
+  ASSERT_TRUE(robot.ok()) << robot.message();
+  Plane top;
+  top.normal = Vec3::UnitZ();
+  top.offset = 0.5;
+  top.polygon = {{0, -0.03, 0.5}, {0.3, -0.03, 0.5}, {0.3, 0.03, 0.5}, {0, 0.03, 0.5}};
+  auto block = geometry::MakePrimitive(1, top);
+  ASSERT_TRUE(block.ok()) << block.message();
+  std::vector<Eigen::Vector3f> points;
+  for (float x = 0; x <= 0.3f; x += 0.005f) {
+    for (float y = -0.03f; y <= 0.03f; y += 0.005f) points.emplace_back(x, y, 0.5f);
+    for (float z = 0.35f; z < 0.5f; z += 0.005f) points.emplace_back(x, -0.03f, z), points.emplace_back(x, 0.03f, z);
+  }
+  for (float y = -0.03f; y <= 0.03f; y += 0.005f)
+    for (float z = 0.35f; z < 0.5f; z += 0.005f) points.emplace_back(0.0f, y, z), points.emplace_back(0.3f, y, z);
+  sampling::Options so;
+  so.edges = false;
+  auto s = sampling::Sample(*block, so);
+  ASSERT_TRUE(s.ok());
+  auto r = CheckFreeSpace(*block, *s, *robot, PointSet(points));
+  ASSERT_TRUE(r.ok()) << r.message();
+  float row = 1;  // the contact row nearest the block's centre line
+  for (std::size_t c = 0; c < s->contacts(); ++c) row = std::min(row, std::fabs(s->cy[c]));
+  std::size_t across = 0, turned = 0;
+  for (std::size_t i = 0; i < s->size(); ++i) {
+    const std::size_t c = s->contact_of(i);
+    if (std::fabs(std::fabs(s->cy[c]) - row) > 1e-4f || s->cx[c] < 0.1f || s->cx[c] > 0.2f) continue;
+    const Eigen::Vector3f y = ClosingAxis(*s, i);
+    if (std::fabs(y.y()) > 0.99f) {
+      ++across;
+      EXPECT_EQ(r->observation.field_d[i], 0.0f) << "pose " << i << " across the slim side";
+    } else if (std::fabs(std::fabs(y.y()) - std::sqrt(0.5f)) < 0.01f) {
+      ++turned;
+      EXPECT_GT(r->observation.field_d[i], 0.0f) << "pose " << i << " turned 45°";
     }
   }
+  EXPECT_GT(across, 0u);
+  EXPECT_GT(turned, 0u);
 }
 
 TEST(FreeSpaceTest, FusedRefutationLowersGPrismaticOnlyWhereBlocked) {

@@ -5,15 +5,21 @@
 // primitives meet (thesis §7.2.1). A hand cannot close there: its fingers or
 // palm would pass through the neighbouring surface. This check looks at the
 // observed points: for every pose of a primitive's sampling, the volume the
-// hand sweeps while it approaches and closes a prismatic grasp must be empty
-// of points that are not the target surface itself.
+// hand occupies when it has approached, open, must be empty of points that
+// are not the target surface itself.
 //
-// Swept volume, in the end-effector frame E of the pose (SPEC §3: z is the
+// Hand volume, in the end-effector frame E of the pose (SPEC §3: z is the
 // grasp direction into the primitive, y the palm-length axis along which a
 // prismatic grasp closes, x = y × z), with the robot's hand breadth β_B and
-// aperture β_A:
-//   |x| ≤ β_B/2,   |y| ≤ β_A/2 + finger_width,   −palm_depth ≤ z ≤ finger_depth.
-// A point counts as an obstacle when it lies in that box and farther than
+// aperture β_A, all within |x| ≤ β_B/2:
+//   palm     |y| ≤ β_A/2 + finger_width,          −palm_depth ≤ z < 0;
+//   fingers  β_A/2 ≤ |y| ≤ β_A/2 + finger_width,  0 ≤ z ≤ finger_depth.
+// Between the open fingers (|y| < β_A/2, z ≥ 0) lies what the hand closes on:
+// the target, and with it the other faces of an object slimmer than the
+// aperture (a block grasped across its top face, thesis §7.3.3) — which are
+// not obstacles. A panel meeting the target's edge still is: it crosses the
+// palm's box or a finger's.
+// A point counts as an obstacle when it lies in that volume and farther than
 // `margin` from the primitive taken as a solid (geometry::SolidDistance: the
 // plate's slab, the solid cylinder or ball) — points on or inside the target
 // (a can's lid seen from above) are the target, not obstacles.
