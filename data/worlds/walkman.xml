@@ -31,15 +31,21 @@
       <geom name="T1_support0" class="steel" type="box" size="0.03 0.03 0.435" pos="0 -0.33 0.435"/>
       <geom name="T1_support1" class="steel" type="box" size="0.03 0.03 0.435" pos="0 0.33 0.435"/>
     </body>
-    <!-- T2: wooden block 30 × 20 × 15 cm (5.4 kg) -->
-    <body name="T2_wood_block" pos="1.1 -0.1 0.075">
-      <freejoint/>
-      <geom name="T2_block" class="wood" type="box" size="0.15 0.1 0.075"/>
+    <!-- A fixed steel bench, 0.7 m high and 1.2 m long (so Fixed: longer than movable_max_extent), that
+         holds the blocks within WALK-MAN's reach (shoulders at 1.5 m, reach 0.95 m: nothing below 0.55 m). -->
+    <body name="bench" pos="0.925 -0.25 0.35">
+      <geom name="bench_box" class="steel" type="box" size="0.175 0.6 0.35" rgba="0.35 0.38 0.42 1"/>
     </body>
-    <!-- T3: a hollow steel block 20 × 20 × 15 cm, 3 mm walls (4.7 kg) -->
-    <body name="T3_metal_block" pos="1.2 -0.6 0.075">
+    <!-- T2: a wooden block 30 × 6 × 15 cm (1.6 kg), its long side pointing away from the robot: the hand
+         grasps it across its 6 cm slim side (WALK-MAN's aperture is 10 cm; thesis §7.3.3). -->
+    <body name="T2_wood_block" pos="0.93 -0.35 0.775">
       <freejoint/>
-      <geom name="T3_block" class="steel" type="box" size="0.1 0.1 0.075" mass="4.7"/>
+      <geom name="T2_block" class="wood" type="box" size="0.15 0.03 0.075"/>
+    </body>
+    <!-- T3: a hollow steel block 24 × 6 × 12 cm, 3 mm walls (1.5 kg) -->
+    <body name="T3_metal_block" pos="0.93 0.15 0.76">
+      <freejoint/>
+      <geom name="T3_block" class="steel" type="box" size="0.12 0.03 0.06" mass="1.5"/>
     </body>
     <!-- T5: valve on the wall: ø 30 cm wheel on a revolute joint with friction -->
     <body name="T5_valve_housing" pos="2.3 -0.1 0.85">
@@ -67,7 +73,7 @@
          the simulated fingers squeeze with kp × the travel left to closing (ACTIONS.md), too weakly on a thin board. -->
     <body name="T4_board" pos="1.85 -0.1 0.45">
       <freejoint/>
-      <geom name="T4_plank" class="wood" type="box" size="0.02 0.35 0.45" density="250"/>
+      <geom name="T4_plank" class="wood" type="box" size="0.02 0.35 0.45" density="180"/>
     </body>
   </worldbody>
   <contact><exclude body1="T5_valve_housing" body2="T5_valve_wheel"/></contact>

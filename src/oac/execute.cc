@@ -280,6 +280,7 @@ Result<RunResult> Session::Impl::RunExecution(const Oac& o, std::size_t pi, cons
   sim::TurnAxis(f.primitive(pi), &pq.axis, &pq.center);
   if (!o.Has(sim::PhaseType::kRotate)) pq.center = Center(f.primitive(pi));
   pq.base = world->RobotBase();
+  pq.path = q.path;
   pq.keep_effect = true;
   const int n = static_cast<int>(pq.phases.size());
   pq.on_phase = [&](int k, double t) { Phase(o, k, n, std::string(sim::ToString(pq.phases[static_cast<std::size_t>(k)].type)), t); };

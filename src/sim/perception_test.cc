@@ -142,12 +142,13 @@ TEST(SimPerceptionTest, ClearPathFloorPipeAndBox) {
 // Registered multi-view scenes (every head view, known poses): the graph
 // segmentation and region growing, scored against the world's body labels
 // (WOv over every labelled point, floor and walls included). Floors: the
-// graph's WOv measured on 2026-12-18 less 0.03 (RESULTS §10); region's is
+// graph's WOv measured on 2026-12-18 less 0.03 (walkman: on 2026-12-22, after
+// its bench and blocks; RESULTS §10); region's is
 // printed beside it. Region is better only on the kitchen, where convexity
 // joins the worktop to the fronts below it (one carcass, several bodies).
 TEST(SimPerceptionTest, GraphSegmentationOfRegisteredScenesHoldsItsFloors) {
   const std::map<std::string, double> floor = {
-      {"clear-path", 0.932}, {"walkman", 0.648}, {"kitchen", 0.578}, {"door", 0.504}, {"valve", 0.952}};
+      {"clear-path", 0.932}, {"walkman", 0.531}, {"kitchen", 0.578}, {"door", 0.504}, {"valve", 0.952}};
   double sum[2] = {0, 0};
   for (const auto& [world, least] : floor) {
     SCOPED_TRACE(world);

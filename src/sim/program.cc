@@ -216,11 +216,8 @@ Eigen::Vector3d Interpreter::DirectionOf(const Phase& p, int i) const {
     case Direction::kBack: return -z;
     case Direction::kUp: return Eigen::Vector3d::UnitZ();
     case Direction::kDown: return -Eigen::Vector3d::UnitZ();
-    case Direction::kForward: return Horizontal(q_.base.R.col(0));
-    case Direction::kAside: {
-      const Eigen::Vector3d y = Horizontal(q_.base.R.col(1));
-      return (q_.center - q_.base.t).dot(y) < 0 ? Eigen::Vector3d(-y) : y;
-    }
+    case Direction::kForward: return Horizontal(q_.path.value_or(q_.base).R.col(0));
+    case Direction::kAside: return AsideDirection(q_.path.value_or(q_.base), q_.center);
     case Direction::kVector: return p.vector;
   }
   return z;
@@ -552,6 +549,11 @@ std::string_view ToString(Direction d) {
 }
 Result<PhaseType> PhaseTypeFromString(std::string_view s) { return FromString(kPhases, s, "phase"); }
 Result<Direction> DirectionFromString(std::string_view s) { return FromString(kDirections, s, "direction"); }
+
+Eigen::Vector3d AsideDirection(const RigidPose& path, const Eigen::Vector3d& center) {
+  const Eigen::Vector3d y = Horizontal(path.R.col(1));
+  return (center - path.t).dot(y) < 0 ? Eigen::Vector3d(-y) : y;
+}
 
 Result<ProgramRunner> ProgramRunner::Create(World* world, const hierarchy::Embodiment& robot,
                                             const ActionOptions& options) {

@@ -112,6 +112,18 @@ TEST(WorldsTest, WalkmanHasItsFiveTargets) {
     const double longest = w.model()->geom_type[g] == mjGEOM_CAPSULE ? 2 * (s[0] + s[1]) : 2 * std::max({s[0], s[1], s[2]});
     EXPECT_LT(longest, 1.0) << b;
   }
+  // The blocks stand on a fixed bench within WALK-MAN's reach (shoulders at
+  // 1.5 m, reach 0.95 m) and are slimmer than its aperture (0.10 m) on one
+  // horizontal side: grasped across it (thesis §7.3.3). The bench is longer
+  // than movable_max_extent, so never Movable.
+  EXPECT_FALSE(Body(w, "bench").free);
+  const mjtNum* bench = w.model()->geom_size + 3 * w.model()->body_geomadr[w.BodyId("bench")];
+  EXPECT_GT(2 * std::max(bench[0], bench[1]), 1.0);
+  for (const char* b : {"T2_wood_block", "T3_metal_block"}) {
+    const mjtNum* s = w.model()->geom_size + 3 * w.model()->body_geomadr[w.BodyId(b)];
+    EXPECT_LT(2 * std::min(s[0], s[1]), 0.1) << b;
+    EXPECT_GT(w.BodyPose(w.BodyId(b)).t.z() + s[2], 1.5 - 0.95 + 0.1) << b;
+  }
   EXPECT_TRUE(Body(w, "T4_board").free);
   EXPECT_TRUE(Body(w, "T5_valve_wheel").jointed);
   // The board stands between the robot and the valve.

@@ -16,16 +16,6 @@
 namespace afford::strategy::internal {
 namespace {
 
-// The corridor in front of the start base (its frame): 0 < x ≤ length,
-// |y| ≤ half_width — the width of ARMAR-III's platform (about 0.7 m).
-struct Corridor {
-  double length = 2.0, half_width = 0.35;
-  bool Contains(const sim::RigidPose& base, const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d q = base.inverse() * p;
-    return q.x() > 0 && q.x() <= length && std::fabs(q.y()) <= half_width;
-  }
-};
-
 // What validating and removing an affordance means. Pushing clears the path
 // only along the floor: Push poses whose grasp direction (the push) is within
 // 30° of horizontal (pressing down into a seat or up under a top moves
@@ -107,7 +97,7 @@ Result<std::optional<Target>> Closest(Context& c, const Corridor& corridor, cons
 }  // namespace
 
 Status ClearPath(Context& c) {
-  const Corridor corridor;
+  const Corridor corridor{2.0, 0.35};  // the width of ARMAR-III's platform (about 0.7 m)
   std::vector<Settled> settled;
   std::vector<Carried> carry;  // refutations seen again after each perception
   int removed = 0, refuted = 0;

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
@@ -34,6 +35,9 @@ struct Choice {
   int primitive = 0;
   oac::Proposal proposal;
   std::string why;  // how it was chosen (and where the base went)
+  // Aside carries away from this path (sim::ProgramRequest::path); default:
+  // the base the choice runs from.
+  std::optional<sim::RigidPose> path;
 };
 
 // An observation to carry into the next perceived scene: its primitive
@@ -45,6 +49,16 @@ struct Carried {
   geometry::PrimitiveType type = geometry::PrimitiveType::kPlane;
 };
 inline constexpr double kMatch = 0.15;  // m
+
+// The area in front of the start base (its frame) that a scenario clears:
+// 0 < x ≤ length, |y| ≤ half_width.
+struct Corridor {
+  double length = 2.0, half_width = 0.35;
+  bool Contains(const sim::RigidPose& base, const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = base.inverse() * p;
+    return q.x() > 0 && q.x() <= length && std::fabs(q.y()) <= half_width;
+  }
+};
 inline constexpr double kTie = 0.02;    // E: proposals this close to the best are equally good
 
 class Context {

@@ -236,66 +236,150 @@ Status Kitchen(Context& c) {
   return c.Finish(ok, std::string(ok ? "opened a drawer and a cupboard door" : "not both opened") + notes);
 }
 
-// WALK-MAN (thesis §7.3.3): remove what blocks the valve — the closest
-// primitive with a reachable remove proposal (one that fails is not tried
-// again), perceiving again after each removal — until Bi-Turn has a
-// reachable pose pair; then bi-turn to 90° (BiTurn). Perception is the front
-// head view as one organized frame: on the registered 2 cm grid the wall
-// breaks into small patches behind the obstacles' shadows, each under
-// movable_max_extent, so each would be a removal candidate.
+namespace {
+
+constexpr int kLooks = 3;
+constexpr double kCarry = 1.0;  // m: out of the work area
+
+// A place, and how far (horizontally) from it a primitive is the same thing.
+struct Place {
+  Eigen::Vector3d at;
+  double radius;
+};
+bool Near(const std::vector<Place>& places, const Eigen::Vector3d& p) {
+  return std::any_of(places.begin(), places.end(), [&](const Place& q) {
+    return Eigen::Vector2d(q.at.x() - p.x(), q.at.y() - p.y()).norm() < q.radius;
+  });
+}
+
+// A surface given up on, remembered across perceptions: the same type, its
+// centre within kMatch and its axis (a plane's normal, a cylinder's axis)
+// within 30° — a block's top is not its side.
+struct Surface {
+  geometry::PrimitiveType type;
+  Eigen::Vector3d centre, axis;
+};
+Eigen::Vector3d AxisOf(const geometry::Primitive& p) {
+  if (const auto* pl = p.plane()) return pl->normal;
+  if (const auto* cy = p.cylinder()) return cy->axis;
+  return Eigen::Vector3d::Zero();
+}
+Surface SurfaceOf(const geometry::Primitive& p) { return {p.type(), p.box.center, AxisOf(p)}; }
+bool Seen(const std::vector<Surface>& surfaces, const geometry::Primitive& p) {
+  const Eigen::Vector3d a = AxisOf(p);
+  return std::any_of(surfaces.begin(), surfaces.end(), [&](const Surface& s) {
+    return s.type == p.type() && (s.centre - p.box.center).norm() < kMatch &&
+           (a.isZero() || std::fabs(a.dot(s.axis)) > std::cos(M_PI / 6));
+  });
+}
+
+// Where a successful remove put its object down: the grasp point, carried
+// aside (sim::AsideDirection: away from the start base's path) by kCarry;
+// what is seen within the carried primitive's half size (and 5 cm) of it is
+// that object.
+Place PutDown(const Context& c, const Step& s, const geometry::Primitive& p) {
+  return {s.poses.front().t + kCarry * sim::AsideDirection(c.start(), p.box.center),
+          0.5 * p.box.extents.maxCoeff() + 0.05};
+}
+
+// What clearing the work area has done so far.
+struct Clearing {
+  std::vector<Surface> given_up, failed;  // failed: held, then let go (tried once more)
+  std::vector<Place> placed;              // where removed objects were put down
+  int removed = 0;
+};
+
+// The closest primitive of the work area with a remove proposal (E > ½),
+// not given up on and not an object the robot put down; nullopt when none.
+Result<std::optional<Candidate>> NextObstacle(Context& c, const Corridor& area, const Clearing& done) {
+  auto rm = Candidates(c, "remove");
+  if (!rm) return rm.error();
+  std::optional<Candidate> best;
+  for (const Candidate& k : *rm) {
+    if (!area.Contains(c.start(), k.centre) || Seen(done.given_up, *c.Primitive(k.primitive)) ||
+        Near(done.placed, k.centre))
+      continue;
+    if (!best || Distance(c.start(), k.centre) < Distance(c.start(), best->centre)) best = k;
+  }
+  return best;
+}
+
+// Removes k's primitive: the reachable remove proposal chosen as a load
+// hangs below the hand (of the tied grasps, the one nearest a point above
+// the centre: a block from above, a board by its top edge, not by a side
+// where it tilts out), carried kCarry aside away from the start base's path
+// with the wrist limit at the robot's payload (WALK-MAN: 10 kg, not the
+// OAC's default, which suits a smaller robot). Returns whether the world may
+// have changed (perceive again).
+Result<bool> RemoveOne(Context& c, const Candidate& k, Clearing* done) {
+  const geometry::Primitive& p = *c.Primitive(k.primitive);
+  std::string why;
+  auto ch = c.Choose("remove", k.primitive, &why, nullptr, Eigen::Vector3d(k.centre + Eigen::Vector3d::UnitZ()));
+  if (!ch) return ch.error();
+  if (!*ch) {
+    done->given_up.push_back(SurfaceOf(p));
+    return false;
+  }
+  (*ch)->why = "closest removable primitive in the work area; " + (*ch)->why;
+  (*ch)->path = c.start();
+  auto st = c.Execute(**ch, {{"payload_force", c.robot().actions.payload * sim::kGravity}, {"carry", kCarry}});
+  if (!st) return st.error();
+  if (st->outcome == "success") {
+    ++done->removed;
+    done->placed.push_back(PutDown(c, *st, p));
+    return true;
+  }
+  if (st->outcome == "failed" && !Seen(done->failed, p)) {
+    done->failed.push_back(SurfaceOf(p));
+    return true;
+  }
+  done->given_up.push_back(SurfaceOf(p));
+  return false;
+}
+
+}  // namespace
+
+// WALK-MAN (thesis §7.3.3): clear the work area in front of the valve, then
+// turn it. While clearing, each perception is the front head view as one
+// organized frame (on the registered 2 cm grid the wall breaks into small
+// patches, each under movable_max_extent) and the closest obstacle is
+// removed (RemoveOne), perceiving again after each change. Then the valve is
+// looked for with every head view, registered (in one organized frame the
+// spoked wheel is rarely one round plane), up to kLooks times, and turned
+// to 90° by bi-turn (BiTurn).
 Status Walkman(Context& c) {
-  std::vector<Eigen::Vector3d> given_up;
-  std::string notes;
+  const Corridor area{2.0, 0.9};  // short of the wall, and WALK-MAN's reach to each side of its path
+  const int max = c.options().max_attempts;
+  Clearing done;
   bool perceive = true;
-  while (c.attempts() < c.options().max_attempts) {
-    if (perceive) {  // again only after a removal changed the world
+  while (c.attempts() < max) {
+    if (perceive) {
       c.SetBase(c.start());
       if (auto s = c.Perceive({}, "head_front"); !s) return s;
-      perceive = false;
     }
-    auto valve = Candidates(c, "bi-turn");
-    if (!valve) return valve.error();
-    // A reachable pair on any candidate: turn (BiTurn acts only then).
-    std::string last;
-    const int before = c.attempts();
-    auto turned = BiTurn(c, *valve, M_PI / 2, &last);
-    if (!turned) return turned.error();
-    if (c.attempts() > before) {
-      const bool ok = *turned >= M_PI / 2;
-      return c.Finish(ok, Fmt("valve turned %.0f°", *turned * 180 / M_PI) + notes + (ok ? "" : "; last: " + last));
-    }
-    auto rm = Candidates(c, "remove");
-    if (!rm) return rm.error();
-    std::stable_sort(rm->begin(), rm->end(), [&](const Candidate& a, const Candidate& b) {
-      return Distance(c.start(), a.centre) < Distance(c.start(), b.centre);
-    });
-    bool acted = false;
-    for (const auto& k : *rm) {
-      if (std::any_of(given_up.begin(), given_up.end(), [&](const Eigen::Vector3d& g) { return (g - k.centre).norm() < kMatch; }))
-        continue;
-      // A load hangs below the hand: of the tied grasps, the one nearest a point
-      // above the centre (a board by its top edge, not by a side where it tilts out).
-      std::string why;
-      auto ch = c.Choose("remove", k.primitive, &why, nullptr, Eigen::Vector3d(k.centre + Eigen::Vector3d::UnitZ()));
-      if (!ch) return ch.error();
-      if (!*ch) {
-        given_up.push_back(k.centre);
-        continue;
-      }
-      (*ch)->why = "closest removable primitive while the valve is out of reach; " + (*ch)->why;
-      // The wrist's limit while carrying: the robot's payload (WALK-MAN: 10 kg),
-      // not the OAC's default, which suits a smaller robot.
-      const double carry_limit = c.robot().actions.payload * sim::kGravity;
-      auto st = c.Execute(**ch, {{"payload_force", carry_limit}});
-      if (!st) return st.error();
-      if (st->outcome != "success") given_up.push_back(k.centre);
-      perceive = st->outcome == "success";
-      acted = true;
-      break;
-    }
-    if (!acted) return c.Finish(false, "no reachable Bi-Turn pair and nothing left to remove" + notes);
+    auto next = NextObstacle(c, area, done);
+    if (!next) return next.error();
+    if (!*next) break;
+    auto changed = RemoveOne(c, **next, &done);
+    if (!changed) return changed.error();
+    perceive = *changed;
   }
-  return c.Finish(false, "attempt limit reached before the valve was turned" + notes);
+  if (c.attempts() >= max) return c.Finish(false, "attempt limit reached before the valve was turned");
+  c.Say(Fmt("work area clear (%.0f object(s) removed): looking for the valve", done.removed));
+  std::vector<Candidate> valve;
+  for (int look = 0; look < kLooks && valve.empty(); ++look) {
+    c.SetBase(c.start());
+    if (auto s = c.Perceive(); !s) return s;
+    auto v = Candidates(c, "bi-turn");
+    if (!v) return v.error();
+    valve = std::move(*v);
+  }
+  std::string last;
+  auto turned = BiTurn(c, valve, M_PI / 2, &last);
+  if (!turned) return turned.error();
+  const bool ok = *turned >= M_PI / 2;
+  return c.Finish(ok, Fmt("%.0f object(s) removed, ", done.removed) + Fmt("valve turned %.0f°", *turned * 180 / M_PI) +
+                          (ok ? "" : "; last: " + last));
 }
 
 }  // namespace afford::strategy::internal

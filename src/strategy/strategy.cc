@@ -247,6 +247,7 @@ Result<Step> Context::Execute(const Choice& c, const std::map<std::string, doubl
   if (poses.empty()) q.pose_indices = c.proposal.poses;  // a squared pose's nearest sample may be another
   q.parameters = parameters;
   q.force = force;
+  q.path = c.path;
   auto r = session_->Run(q);
   if (!r) return r.error();
   Step s;

@@ -231,10 +231,12 @@ TEST(StrategyTest, KitchenPullsOpenADrawerAndACupboardDoorFromTheBelief) {
   EXPECT_TRUE(door_ok) << r.summary;
 }
 
-// WALK-MAN (thesis §7.3.3): the pipe T1 and the board T4 are removed — each
-// lifted, carried aside and put down (remove's M) — before the valve T5 is
-// turned 90° by bi-turn; every pose from the belief.
-TEST(StrategyTest, WalkmanRemovesThePipeAndTheBoardThenTurnsTheValve) {
+// WALK-MAN (thesis §7.3.3): the pipe T1, the blocks T2 and T3 and the board
+// T4 are removed — each lifted, carried aside and put down (remove's M) —
+// before the valve T5 is turned 90° by bi-turn; every pose from the belief.
+// The blocks are grasped across their 6 cm slim side: the hand comes down on
+// the top face and closes along the world's y, across the block.
+TEST(StrategyTest, WalkmanRemovesThePipeTheBlocksAndTheBoardThenTurnsTheValve) {
   const Report r = RunScenario("walkman");
   ASSERT_TRUE(r.success) << r.summary;
   EXPECT_GE(std::fabs(r.joints.at("T5_turn")), M_PI / 2 - 0.1);
@@ -245,15 +247,23 @@ TEST(StrategyTest, WalkmanRemovesThePipeAndTheBoardThenTurnsTheValve) {
     if (s.oac == "remove") last_remove = i;
     if (s.oac == "bi-turn") first_turn = std::min(first_turn, i);
   }
-  EXPECT_LT(last_remove, first_turn);  // removal first, then the valve
-  for (const char* body : {"T1_pipe", "T4_board"}) {
-    bool removed = false;
-    for (const auto& s : r.steps) removed = removed || (s.oac == "remove" && s.outcome == "success" && Touches(s, body));
-    EXPECT_TRUE(removed) << body;
+  EXPECT_LT(last_remove, first_turn);  // the work area cleared first, then the valve
+  for (const char* body : {"T1_pipe", "T2_wood_block", "T3_metal_block", "T4_board"}) {
+    const Step* removed = nullptr;
+    for (const auto& s : r.steps)
+      if (!removed && s.oac == "remove" && s.outcome == "success" && Touches(s, body)) removed = &s;
+    ASSERT_NE(removed, nullptr) << body;
+    EXPECT_GE(r.bodies.at(body).moved, 0.5) << body;
+    if (std::string(body) == "T2_wood_block" || std::string(body) == "T3_metal_block") {
+      const sim::RigidPose& X = removed->poses.front();
+      EXPECT_LT(X.R.col(2).z(), -0.9) << body;                // from above, onto the top face
+      EXPECT_GT(std::fabs(X.R.col(1).y()), 0.9) << body;      // closing across the slim side
+    }
   }
   ASSERT_LT(first_turn, r.steps.size());
   EXPECT_TRUE(Touches(r.steps[first_turn], "T5_valve_wheel"));
-  EXPECT_GE(r.perceptions.size(), 3u);  // again after each removal
+  EXPECT_GE(r.perceptions.size(), 5u);  // again after each removal, then the valve with every head view
+  EXPECT_GT(r.perceptions.back().views, 1u);
 }
 
 // A pilot script: click the board, validate Lean at the best proposal, then

@@ -51,6 +51,7 @@ struct RunRequest {
   std::vector<std::size_t> pose_indices;
   std::map<std::string, double> parameters; // overrides, within range
   bool force = false;                       // run even when a precondition fails
+  std::optional<sim::RigidPose> path;       // the robot's path for forward and aside (sim::ProgramRequest)
 };
 
 struct RunResult {

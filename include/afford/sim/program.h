@@ -41,9 +41,10 @@
 //             take no further part).
 // Directions of move: grasp (+z of the hand's current frame: the pose's z
 // unless a rotate turned it), back (−z), up (world +z), down (world −z),
-// forward (the robot base's +x, made horizontal), aside (the robot base's y
-// made horizontal, towards the side of ProgramRequest::center away from the
-// base's x axis; +y when the centre is on it), vector (Phase::vector, W).
+// forward (the robot's path's +x, made horizontal), aside (the path's y made
+// horizontal, towards the side of ProgramRequest::center away from the
+// path's x axis; +y when the centre is on it), vector (Phase::vector, W).
+// The path is ProgramRequest::path, by default the robot base.
 //
 // Failure reasons are one line naming the phase by its index (0-based, as
 // failed_phase and the OAC file's program[k]) and type:
@@ -60,6 +61,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -81,6 +83,10 @@ Result<PhaseType> PhaseTypeFromString(std::string_view s);
 enum class Direction { kGrasp, kBack, kUp, kDown, kForward, kAside, kVector };
 std::string_view ToString(Direction d);  // "grasp", "back", "up", "down", "forward", "aside", "vector"
 Result<Direction> DirectionFromString(std::string_view s);
+// The aside direction (W, unit, horizontal) for a robot's path `path` and a
+// target centred at `center`: the path's y made horizontal, towards the
+// side of `center` away from the path's x axis; +y when it lies on it.
+Eigen::Vector3d AsideDirection(const RigidPose& path, const Eigen::Vector3d& center);
 
 struct Phase {
   PhaseType type = PhaseType::kApproach;
@@ -106,7 +112,10 @@ struct ProgramRequest {
   std::vector<Phase> phases;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // rotate: unit axis, W
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // rotate: a point on the axis; aside: the target centre
-  RigidPose base;                  // robot base X_WB (forward, aside)
+  RigidPose base;                  // robot base X_WB
+  // The robot's path (forward, aside): where it came from, so that aside
+  // carries away from it even when the base was turned to face the target.
+  std::optional<RigidPose> path;   // default: base
   bool keep_effect = true;         // leave the world as the program left it
   // Called as phase `index` begins, with the simulated seconds since the
   // program started (progress of a pilot's execution); may be empty.
