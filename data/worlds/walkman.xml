@@ -1,6 +1,6 @@
 <!-- afford bundled world: the WALK-MAN scene (thesis §7.3.3, Fig. 7.25). Robot at the origin
-     facing +x. T1: a horizontal pipe on two supports; T2: a wooden block; T3: a metal block;
-     T4: a wooden board standing in front of T5, a valve on the wall. -->
+     facing +x. T1: a horizontal pipe on two supports; T2: a wooden block and T3: a metal block, on a
+     bench; T4: a wooden board standing in front of T5, a valve on the wall. -->
 <mujoco model="walkman">
   <compiler angle="degree" autolimits="true"/>
   <option timestep="0.002" cone="elliptic" impratio="10"/>  <!-- elliptic cones: held loads do not creep (ACTIONS.md) -->
@@ -68,7 +68,7 @@
       <geom name="T5_spoke2" class="steel" type="capsule" size="0.009" fromto="0 0.03 0 0 0.14 0" rgba="0.75 0.12 0.1 1"/>
       <geom name="T5_spoke3" class="steel" type="capsule" size="0.009" fromto="0 -0.03 0 0 -0.14 0" rgba="0.75 0.12 0.1 1"/>
     </body>
-    <!-- T4: a paulownia plank 70 × 90 × 4 cm (6.3 kg, within WALK-MAN's 10 kg payload) standing on the floor in front
+    <!-- T4: a light-wood plank 70 × 90 × 4 cm (4.5 kg, within WALK-MAN's 10 kg payload) standing on the floor in front
          of the valve, covering its lower half; each side under movable_max_extent, so it can be Lift. 4 cm thick:
          the simulated fingers squeeze with kp × the travel left to closing (ACTIONS.md), too weakly on a thin board. -->
     <body name="T4_board" pos="1.85 -0.1 0.45">
