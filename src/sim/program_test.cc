@@ -462,5 +462,25 @@ TEST_F(ProgramTest, TwoHandsLiftABoxTogether) {
   EXPECT_LT(r.displacement, 0.01);  // put back where it stood
 }
 
+// Aside is the path's y, to the side of the target away from the path's x
+// axis: a base turned to face a target on its right still carries it right,
+// away from the way in, when the path is the start base.
+TEST(AsideDirectionTest, AwayFromThePathsAxis) {
+  RigidPose start;  // at the origin, facing +x
+  const Eigen::Vector3d right(1.0, -0.35, 0.8), left(1.0, 0.35, 0.8), ahead(1.0, 0.0, 0.8);
+  EXPECT_TRUE(AsideDirection(start, right).isApprox(-Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(AsideDirection(start, left).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(AsideDirection(start, ahead).isApprox(Eigen::Vector3d::UnitY()));  // on the axis: +y
+  RigidPose facing;  // 0.1 m before the right target, turned to face it
+  const double yaw = std::atan2(right.y(), right.x());
+  facing.R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  facing.t = Eigen::Vector3d(right.x(), right.y(), 0) - 0.1 * facing.R.col(0);
+  // From the facing base, aside is square to the way it faces, the side
+  // left to rounding: the target lies on its axis.
+  const Eigen::Vector3d a = AsideDirection(facing, right);
+  EXPECT_NEAR(a.z(), 0.0, 1e-12);
+  EXPECT_NEAR(a.dot(facing.R.col(0)), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace afford::sim
