@@ -22,7 +22,10 @@
 // A point counts as an obstacle when it lies in that volume and farther than
 // `margin` from the primitive taken as a solid (geometry::SolidDistance: the
 // plate's slab, the solid cylinder or ball) — points on or inside the target
-// (a can's lid seen from above) are the target, not obstacles.
+// (a can's lid seen from above) are the target, not obstacles — except in a
+// finger, from `margin` before the contact's level on: an open finger that
+// comes down on the target's own surface (a hand turned across a slim
+// block) does not straddle it.
 // A pose with at least `min_points` obstacles gets the outcome (b0, d0) =
 // (0, 1); every other pose gets the vacuous mass (0, 0): free space never
 // confirms a grasp, it only refutes impossible ones.
