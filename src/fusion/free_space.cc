@@ -74,6 +74,8 @@ struct FreeSpaceScan {
     obstacles.clear();
     own.clear();
     const std::array<float, 3> q{s.cx[c], s.cy[c], s.cz[c]};
+    const Eigen::Vector3f z(s.zx[c], s.zy[c], s.zz[c]);
+    const float off_axis = 0.999f * y_in * y_in;  // a hair below, so rounding keeps every candidate
     pts.index_.Query(pts.x_, pts.y_, pts.z_, q, radius, &near);
     if (kind.empty()) kind.assign(pts.size(), 0);
     for (std::uint32_t i : near) {
@@ -81,7 +83,15 @@ struct FreeSpaceScan {
         const Eigen::Vector3d w(pts.x_[i], pts.y_[i], pts.z_[i]);
         kind[i] = geometry::SolidDistance(p, w) <= margin ? 1 : 2;
       }
-      (kind[i] == 1 ? own : obstacles).emplace_back(pts.x_[i] - q[0], pts.y_[i] - q[1], pts.z_[i] - q[2]);
+      const Eigen::Vector3f d(pts.x_[i] - q[0], pts.y_[i] - q[1], pts.z_[i] - q[2]);
+      if (kind[i] == 2) {
+        obstacles.push_back(d);
+        continue;
+      }
+      // The target's point can lie in a finger at some rotation only when it
+      // is level with the fingers and at least y_in off the grasp axis.
+      const float ez = d.dot(z);
+      if (ez >= -margin && ez <= z_hi && d.squaredNorm() - ez * ez >= off_axis) own.push_back(d);
     }
   }
 

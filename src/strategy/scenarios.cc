@@ -33,10 +33,11 @@ Result<std::vector<Candidate>> Candidates(Context& c, const std::string& oac) {
   return out;
 }
 
-// Horizontal distance from the base's origin.
-double Distance(const sim::RigidPose& base, const Eigen::Vector3d& p) {
-  return Eigen::Vector2d(p.x() - base.t.x(), p.y() - base.t.y()).norm();
+// Horizontal distance between two points, and from the base's origin.
+double Horizontal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return Eigen::Vector2d(a.x() - b.x(), a.y() - b.y()).norm();
 }
+double Distance(const sim::RigidPose& base, const Eigen::Vector3d& p) { return Horizontal(base.t, p); }
 
 std::string Fmt(const char* f, double a) {
   char buf[64];
@@ -247,9 +248,7 @@ struct Place {
   double radius;
 };
 bool Near(const std::vector<Place>& places, const Eigen::Vector3d& p) {
-  return std::any_of(places.begin(), places.end(), [&](const Place& q) {
-    return Eigen::Vector2d(q.at.x() - p.x(), q.at.y() - p.y()).norm() < q.radius;
-  });
+  return std::any_of(places.begin(), places.end(), [&](const Place& q) { return Horizontal(q.at, p) < q.radius; });
 }
 
 // A surface given up on, remembered across perceptions: the same type, its
@@ -273,12 +272,12 @@ bool Seen(const std::vector<Surface>& surfaces, const geometry::Primitive& p) {
   });
 }
 
-// Where a successful remove put its object down: the grasp point, carried
-// aside (sim::AsideDirection: away from the start base's path) by kCarry;
-// what is seen within the carried primitive's half size (and 5 cm) of it is
-// that object.
-Place PutDown(const Context& c, const Step& s, const geometry::Primitive& p) {
-  return {s.poses.front().t + kCarry * sim::AsideDirection(c.start(), p.box.center),
+// Where a successful remove of choice ch put its object down: the grasp
+// point, carried aside (sim::AsideDirection, from the choice's path) by
+// kCarry; what is seen within the carried primitive's half size (and 5 cm)
+// of it is that object.
+Place PutDown(const Choice& ch, const geometry::Primitive& p) {
+  return {ch.proposal.X.front().t + kCarry * sim::AsideDirection(*ch.path, p.box.center),
           0.5 * p.box.extents.maxCoeff() + 0.05};
 }
 
@@ -326,7 +325,7 @@ Result<bool> RemoveOne(Context& c, const Candidate& k, Clearing* done) {
   if (!st) return st.error();
   if (st->outcome == "success") {
     ++done->removed;
-    done->placed.push_back(PutDown(c, *st, p));
+    done->placed.push_back(PutDown(**ch, p));
     return true;
   }
   if (st->outcome == "failed" && !Seen(done->failed, p)) {
